@@ -15,8 +15,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <numeric>
+#include <exception>
 #include <queue>
+#include <thread>
 #include <utility>
 
 namespace pcl_loops {
@@ -25,6 +28,8 @@ namespace {
 
 using Word = std::uint64_t;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/** Roots per block of a certification level (see computeShortestBasis). */
+constexpr std::size_t kRootBlock = 64;
 
 double
 msSince(std::chrono::steady_clock::time_point t0)
@@ -35,6 +40,52 @@ msSince(std::chrono::steady_clock::time_point t0)
 
 using detail::UnionFind;
 using detail::xorSorted;
+
+/** Worker count for \a requested (0: hardware threads), at most 16. */
+int
+workerCount(int requested)
+{
+  int t = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, std::min(t, 16));
+}
+
+/** Runs f(t, begin, end) for \a threads contiguous slices of [0, n) (slice t on worker t,
+ *  slice 0 on the calling thread) and rethrows the first exception after all joined. */
+template <typename F>
+void
+runSlices(int threads, std::size_t n, F&& f)
+{
+  const std::size_t t_count = std::max<std::size_t>(
+      1, std::min<std::size_t>(static_cast<std::size_t>(threads), n));
+  auto bounds = [&](std::size_t t) { return n * t / t_count; };
+  if (t_count == 1) {
+    f(std::size_t(0), std::size_t(0), n);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(t_count);
+  std::vector<std::thread> workers;
+  workers.reserve(t_count - 1);
+  for (std::size_t t = 1; t < t_count; ++t)
+    workers.emplace_back([&, t] {
+      try {
+        f(t, bounds(t), bounds(t + 1));
+      }
+      catch (...) {
+        errors[t] = std::current_exception();
+      }
+    });
+  try {
+    f(std::size_t(0), bounds(0), bounds(1));
+  }
+  catch (...) {
+    errors[0] = std::current_exception();
+  }
+  for (auto& w : workers)
+    w.join();
+  for (auto& e : errors)
+    if (e)
+      std::rethrow_exception(e);
+}
 
 } // namespace
 
@@ -713,6 +764,51 @@ private:
   double best_weight_ = kInf;
 };
 
+/** Distances from a vertex set, up to a radius (kInf beyond it). */
+class MultiSourceSearch
+{
+public:
+  explicit MultiSourceSearch(const Component& comp) : c_(comp), dist_(comp.vertices.size(), kInf) {}
+
+  const std::vector<double>&
+  run(const std::vector<int>& sources, double radius)
+  {
+    for (int v : touched_)
+      dist_[static_cast<std::size_t>(v)] = kInf;
+    touched_.clear();
+    heap_.clear();
+    for (int s : sources)
+      if (dist_[static_cast<std::size_t>(s)] != 0.0) {
+        dist_[static_cast<std::size_t>(s)] = 0.0;
+        touched_.push_back(s);
+        heap_.push(0.0, s);
+      }
+    while (!heap_.empty()) {
+      const auto top = heap_.pop();
+      const std::size_t vs = static_cast<std::size_t>(top.second);
+      if (top.first > dist_[vs])
+        continue;
+      for (int i = c_.offsets[vs]; i < c_.offsets[vs + 1]; ++i) {
+        const std::size_t ws = static_cast<std::size_t>(c_.nbr[static_cast<std::size_t>(i)]);
+        const double nd = top.first + c_.nbr_len[static_cast<std::size_t>(i)];
+        if (nd > radius || !(nd < dist_[ws]))
+          continue;
+        if (dist_[ws] == kInf)
+          touched_.push_back(static_cast<int>(ws));
+        dist_[ws] = nd;
+        heap_.push(nd, static_cast<int>(ws));
+      }
+    }
+    return dist_;
+  }
+
+private:
+  const Component& c_;
+  std::vector<double> dist_;
+  std::vector<int> touched_;
+  RadixHeap heap_;
+};
+
 /** Greedy vertex cover of \a edges: repeatedly takes the vertex with most uncovered
  *  edges. \a deg holds the edge count per vertex (destroyed), \a mark is scratch. */
 std::vector<int>
@@ -819,15 +915,55 @@ makeComponent(const LoopComplex& c,
               std::vector<int>& global_to_local)
 {
   Component comp;
+  // Local order along a Z-order (Morton) curve of the positions: neighbours in space are
+  // near in memory, which the trees below touch in that pattern (an input in random
+  // order otherwise makes every relaxation a cache miss). Ties by global id.
   comp.vertices = comp_vertices;
+  if (c.positions.size() == c.numVertices() && comp.vertices.size() > 1) {
+    std::array<double, 3> lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
+    for (int v : comp.vertices)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], c.positions[static_cast<std::size_t>(v)][k]);
+        hi[k] = std::max(hi[k], c.positions[static_cast<std::size_t>(v)][k]);
+      }
+    double ext = 0;
+    for (int k = 0; k < 3; ++k)
+      ext = std::max(ext, hi[k] - lo[k]);
+    if (ext > 0 && std::isfinite(ext)) {
+      auto spread = [](std::uint64_t x) { // 21 bits -> every third bit
+        x &= 0x1fffffull;
+        x = (x | x << 32) & 0x1f00000000ffffull;
+        x = (x | x << 16) & 0x1f0000ff0000ffull;
+        x = (x | x << 8) & 0x100f00f00f00f00full;
+        x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+        x = (x | x << 2) & 0x1249249249249249ull;
+        return x;
+      };
+      std::vector<std::pair<std::uint64_t, int>> keyed;
+      keyed.reserve(comp.vertices.size());
+      for (int v : comp.vertices) {
+        std::uint64_t code = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double t = (c.positions[static_cast<std::size_t>(v)][k] - lo[k]) / ext;
+          const auto q = static_cast<std::uint64_t>(std::min(std::max(t, 0.0), 1.0) * 2097151.0);
+          code |= spread(q) << k;
+        }
+        keyed.emplace_back(code, v);
+      }
+      std::sort(keyed.begin(), keyed.end());
+      for (std::size_t i = 0; i < keyed.size(); ++i)
+        comp.vertices[i] = keyed[i].second;
+    }
+  }
+  const std::vector<int>& ordered = comp.vertices;
   comp.g = g;
   comp.words = static_cast<std::size_t>((g + 63) / 64);
-  for (std::size_t i = 0; i < comp_vertices.size(); ++i)
-    global_to_local[static_cast<std::size_t>(comp_vertices[i])] = static_cast<int>(i);
-  comp.offsets.assign(comp_vertices.size() + 1, 0);
+  for (std::size_t i = 0; i < ordered.size(); ++i)
+    global_to_local[static_cast<std::size_t>(ordered[i])] = static_cast<int>(i);
+  comp.offsets.assign(ordered.size() + 1, 0);
   // Local edge ids in global filtration order for determinism.
   std::vector<int> edges;
-  for (int v : comp_vertices)
+  for (int v : ordered)
     for (int i = c.adjacency_offsets[static_cast<std::size_t>(v)];
          i < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++i) {
       const int e = c.adjacency_edges[static_cast<std::size_t>(i)];
@@ -844,16 +980,16 @@ makeComponent(const LoopComplex& c,
     comp.ann_offsets[le + 1] = static_cast<int>(comp.ann_ids.size());
   }
   // Local CSR (neighbours in the global order, which is by neighbour id).
-  for (std::size_t lv = 0; lv < comp_vertices.size(); ++lv) {
-    const int v = comp_vertices[lv];
+  for (std::size_t lv = 0; lv < ordered.size(); ++lv) {
+    const int v = ordered[lv];
     comp.offsets[lv + 1] = comp.offsets[lv] + (c.adjacency_offsets[static_cast<std::size_t>(v) + 1] -
                                                c.adjacency_offsets[static_cast<std::size_t>(v)]);
   }
   comp.nbr.resize(static_cast<std::size_t>(comp.offsets.back()));
   comp.nbr_edge.resize(comp.nbr.size());
   comp.nbr_len.resize(comp.nbr.size());
-  for (std::size_t lv = 0; lv < comp_vertices.size(); ++lv) {
-    const int v = comp_vertices[lv];
+  for (std::size_t lv = 0; lv < ordered.size(); ++lv) {
+    const int v = ordered[lv];
     int k = comp.offsets[lv];
     for (int i = c.adjacency_offsets[static_cast<std::size_t>(v)];
          i < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++i, ++k) {
@@ -1237,6 +1373,7 @@ computeShortestBasis(const LoopComplex& c,
       (options.first_phase_radius > 0 ? options.first_phase_radius : 2.5) * median_edge;
 
   const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
+  const int workers = workerCount(options.threads);
   std::vector<int> global_to_local(c.numVertices(), -1);
   for (int k = 0; k < ann.num_components; ++k) {
     int g = class_begin[static_cast<std::size_t>(k) + 1] - class_begin[static_cast<std::size_t>(k)];
@@ -1249,6 +1386,8 @@ computeShortestBasis(const LoopComplex& c,
     const int nc = static_cast<int>(comp.vertices.size());
     TreeSearch ts(comp);
     CandidatePool pool(W);
+    // Workers only pay off on large components; the result does not depend on them.
+    const bool parallel = workers > 1 && static_cast<std::size_t>(nc) >= options.parallel_min_vertices;
     std::vector<std::pair<Candidate, std::vector<Word>>> basis;
 
     // Wide classes (many loops in one component, typically sampling gaps): a first
@@ -1263,10 +1402,23 @@ computeShortestBasis(const LoopComplex& c,
     for (double rho_s = phase1_radius;
          options.pruning && W > options.dense_words_max && !sparse_done && rho_s <= 2.5 * phase1_radius;
          rho_s *= 2) {
-      SparseTreeSearch sts(comp);
-      SparsePool spool;
-      for (int r = 0; r < nc; ++r)
-        out.stats.settled_vertices += sts.run(r, rho_s, spool, &out.stats.candidates);
+      // Every root with the same radius: independent runs, split over the workers and
+      // merged in root order (a class keeps its first lightest candidate, as in one run).
+      const int nthreads = parallel ? workers : 1;
+      std::vector<SparsePool> spools(static_cast<std::size_t>(nthreads));
+      std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
+      runSlices(nthreads, static_cast<std::size_t>(nc), [&](std::size_t t, std::size_t b, std::size_t e) {
+        SparseTreeSearch sts(comp);
+        for (std::size_t r = b; r < e; ++r)
+          settled_t[t] += sts.run(static_cast<int>(r), rho_s, spools[t], &cand_t[t]);
+      });
+      SparsePool spool = std::move(spools[0]);
+      for (std::size_t t = 1; t < spools.size(); ++t)
+        spools[t].forEach([&](const int* ids, std::size_t n, const Candidate& cd) { spool.offer(ids, n, cd); });
+      for (std::size_t t = 0; t < settled_t.size(); ++t) {
+        out.stats.settled_vertices += settled_t[t];
+        out.stats.candidates += cand_t[t];
+      }
       out.stats.phase1_roots += static_cast<std::size_t>(nc);
       struct Entry
       {
@@ -1367,16 +1519,35 @@ computeShortestBasis(const LoopComplex& c,
       // 1. A full tree from one root: its candidates span H1, so the greedy gives a
       //    basis whose longest loop L bounds the longest loop of a shortest basis.
       //    Its classes P_r0 also give cocycle representatives for step 2.
-      const int r0 = 0;
-      out.stats.settled_vertices += ts.run(r0, kInf, &pool, nullptr, &out.stats.candidates);
+      //    Trees from a few roots spread out by farthest-point order (the first is
+      //    local vertex 0): each gives cohomologous cocycle representatives
+      //    a'_t(e) = P_t(u) + P_t(v) + a(e), and each class may take its thinnest one.
       std::size_t Wq = W; // words of the current class space (H1 modulo certified)
       int gq = g;
-      std::vector<Word> p0(static_cast<std::size_t>(nc) * Wq);
-      std::vector<int> parent_edge0(static_cast<std::size_t>(nc));
-      for (int v = 0; v < nc; ++v) {
-        std::memcpy(&p0[static_cast<std::size_t>(v) * Wq], ts.classOf(v), Wq * sizeof(Word));
-        parent_edge0[static_cast<std::size_t>(v)] = ts.parentEdge(v);
+      const int max_trees = Wq <= 4 ? 3 : 1;
+      std::vector<std::vector<Word>> P;
+      {
+        std::vector<double> mind(static_cast<std::size_t>(nc), kInf);
+        int troot = 0;
+        for (int t = 0; t < max_trees; ++t) {
+          out.stats.settled_vertices += ts.run(troot, kInf, &pool, nullptr, &out.stats.candidates);
+          P.emplace_back(static_cast<std::size_t>(nc) * Wq);
+          int far = -1;
+          double fd = 0;
+          for (int x = 0; x < nc; ++x) {
+            std::memcpy(&P.back()[static_cast<std::size_t>(x) * Wq], ts.classOf(x), Wq * sizeof(Word));
+            mind[static_cast<std::size_t>(x)] = std::min(mind[static_cast<std::size_t>(x)], ts.dist(x));
+            if (mind[static_cast<std::size_t>(x)] > fd) {
+              fd = mind[static_cast<std::size_t>(x)];
+              far = x;
+            }
+          }
+          if (far < 0)
+            break;
+          troot = far;
+        }
       }
+      const int K = static_cast<int>(P.size());
       basis = greedyBasis(pool, Wq, gq);
       double L = basis.back().first.weight;
       std::vector<Candidate> accepted; // certified loops, shortest first
@@ -1400,61 +1571,198 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<std::pair<int, int>> support;
       std::vector<int> roots;
       std::vector<double> lower(static_cast<std::size_t>(nc), 0.0);
+      // Per-worker trees and bound arrays (worker 0 is this thread, with ts).
+      std::vector<std::unique_ptr<TreeSearch>> helpers;
+      std::vector<std::vector<double>> helper_lower;
+      if (parallel)
+        for (int t = 1; t < workers; ++t) {
+          helpers.push_back(std::make_unique<TreeSearch>(comp));
+          helper_lower.emplace_back(static_cast<std::size_t>(nc), 0.0);
+        }
+      std::vector<double> lower_next(static_cast<std::size_t>(nc), 0.0);
+      std::vector<double> skip_bound(static_cast<std::size_t>(nc), 0.0);
+      MultiSourceSearch ms(comp);
+      std::vector<int> block;
       while (true) {
+        std::fill(lower_next.begin(), lower_next.end(), 0.0);
+        for (auto& hl : helper_lower)
+          std::fill(hl.begin(), hl.end(), 0.0);
         support.clear();
         std::fill(sdeg.begin(), sdeg.end(), 0);
         v.assign(Wq, 0);
-        for (int x = 0; x < nc; ++x)
-          for (int i = comp.offsets[static_cast<std::size_t>(x)];
-               i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
-            const int y = comp.nbr[static_cast<std::size_t>(i)];
-            const int e = comp.nbr_edge[static_cast<std::size_t>(i)];
-            if (y < x || e == parent_edge0[static_cast<std::size_t>(x)] ||
-                e == parent_edge0[static_cast<std::size_t>(y)])
-              continue;
-            for (std::size_t w = 0; w < Wq; ++w)
-              v[w] = p0[static_cast<std::size_t>(x) * Wq + w] ^ p0[static_cast<std::size_t>(y) * Wq + w];
-            ts.xorAnnotation(e, v.data());
-            bool nonzero = false;
-            for (std::size_t w = 0; w < Wq; ++w)
-              nonzero |= v[w] != 0;
-            if (nonzero) {
-              support.emplace_back(x, y);
-              ++sdeg[static_cast<std::size_t>(x)];
-              ++sdeg[static_cast<std::size_t>(y)];
+        // Supports of every tree's representatives: (x, y, a'_t(x y)) for a'_t != 0.
+        struct SupportEdge
+        {
+          int x, y;
+          std::size_t bits; // offset of Wq words in support_bits
+        };
+        std::vector<std::vector<SupportEdge>> tree_support(static_cast<std::size_t>(K));
+        std::vector<std::vector<Word>> tree_bits(static_cast<std::size_t>(K));
+        std::vector<std::size_t> count(static_cast<std::size_t>(K * gq), 0);
+        for (int t = 0; t < K; ++t) {
+          const std::vector<Word>& Pt = P[static_cast<std::size_t>(t)];
+          for (int x = 0; x < nc; ++x)
+            for (int i = comp.offsets[static_cast<std::size_t>(x)];
+                 i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
+              const int y = comp.nbr[static_cast<std::size_t>(i)];
+              if (y < x)
+                continue;
+              for (std::size_t w = 0; w < Wq; ++w)
+                v[w] = Pt[static_cast<std::size_t>(x) * Wq + w] ^ Pt[static_cast<std::size_t>(y) * Wq + w];
+              ts.xorAnnotation(comp.nbr_edge[static_cast<std::size_t>(i)], v.data());
+              bool nonzero = false;
+              for (std::size_t w = 0; w < Wq; ++w)
+                for (Word bits = v[w]; bits; bits &= bits - 1) {
+                  nonzero = true;
+                  ++count[static_cast<std::size_t>(t * gq) + w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
+                }
+              if (nonzero) {
+                auto& tb = tree_bits[static_cast<std::size_t>(t)];
+                tree_support[static_cast<std::size_t>(t)].push_back({x, y, tb.size()});
+                tb.insert(tb.end(), v.begin(), v.end());
+              }
             }
+        }
+        // Each class j takes the tree whose support of bit j has the fewest edges; the
+        // chosen cocycles (one per class, each cohomologous to bit j of a) are a basis of
+        // the cocycles vanishing on A, so S = the union of their supports serves as above.
+        std::vector<int> pick(static_cast<std::size_t>(gq), 0);
+        std::vector<std::vector<Word>> take(static_cast<std::size_t>(K), std::vector<Word>(Wq, 0));
+        for (int j = 0; j < gq; ++j) {
+          for (int t = 1; t < K; ++t)
+            if (count[static_cast<std::size_t>(t * gq + j)] <
+                count[static_cast<std::size_t>(pick[static_cast<std::size_t>(j)] * gq + j)])
+              pick[static_cast<std::size_t>(j)] = t;
+          take[static_cast<std::size_t>(pick[static_cast<std::size_t>(j)])][static_cast<std::size_t>(j) >> 6] |=
+              Word(1) << (j & 63);
+        }
+        std::vector<std::pair<std::pair<int, int>, std::vector<Word>>> chosen_edges;
+        for (int t = 0; t < K; ++t)
+          for (const SupportEdge& se : tree_support[static_cast<std::size_t>(t)]) {
+            std::vector<Word> m(Wq);
+            bool any = false;
+            for (std::size_t w = 0; w < Wq; ++w) {
+              m[w] = tree_bits[static_cast<std::size_t>(t)][se.bits + w] & take[static_cast<std::size_t>(t)][w];
+              any |= m[w] != 0;
+            }
+            if (any)
+              chosen_edges.push_back({{se.x, se.y}, std::move(m)});
           }
+        std::sort(chosen_edges.begin(), chosen_edges.end(),
+                  [](const auto& p, const auto& q) { return p.first < q.first; });
+        std::vector<std::vector<Word>> support_mask;
+        for (auto& ce : chosen_edges) {
+          if (!support.empty() && support.back() == ce.first) {
+            for (std::size_t w = 0; w < Wq; ++w)
+              support_mask.back()[w] |= ce.second[w];
+            continue;
+          }
+          support.push_back(ce.first);
+          support_mask.push_back(std::move(ce.second));
+          ++sdeg[static_cast<std::size_t>(ce.first.first)];
+          ++sdeg[static_cast<std::size_t>(ce.first.second)];
+        }
         // One end per support edge: a greedy vertex cover (repeatedly the vertex that
         // covers most uncovered support edges). Both ends of an edge lie on every cycle
         // through it, so either end serves as its root.
         roots = vertexCover(support, sdeg, chosen);
+        // Far-cut bounds. A closed walk with bit j contains an edge of the support of
+        // bit j of every tree's representative, so through root r it is at least
+        // 2 d(r, ends of that support). J(r) = classes of the support edges r covers;
+        // sb(r) = min over j in J(r) of the best such bound: if sb(r) > 2 radius, every
+        // walk through r that this level needs r for is longer than 2 radius.
+        std::fill(skip_bound.begin(), skip_bound.end(), 0.0);
+        if (K > 1 && gq <= 16) {
+          std::vector<Word> J(static_cast<std::size_t>(nc) * Wq, 0);
+          for (int r : roots)
+            chosen[static_cast<std::size_t>(r)] = 1;
+          for (std::size_t k = 0; k < support.size(); ++k)
+            for (int end : {support[k].first, support[k].second})
+              if (chosen[static_cast<std::size_t>(end)])
+                for (std::size_t w = 0; w < Wq; ++w)
+                  J[static_cast<std::size_t>(end) * Wq + w] |= support_mask[k][w];
+          for (int r : roots) {
+            chosen[static_cast<std::size_t>(r)] = 0;
+            skip_bound[static_cast<std::size_t>(r)] = kInf;
+          }
+          std::vector<double> lbj(static_cast<std::size_t>(nc));
+          std::vector<int> sources;
+          for (int j = 0; j < gq; ++j) {
+            std::fill(lbj.begin(), lbj.end(), 0.0);
+            for (int t = 0; t < K; ++t) {
+              if (t == pick[static_cast<std::size_t>(j)])
+                continue;
+              sources.clear();
+              for (const SupportEdge& se : tree_support[static_cast<std::size_t>(t)])
+                if ((tree_bits[static_cast<std::size_t>(t)][se.bits + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1) {
+                  sources.push_back(se.x);
+                  sources.push_back(se.y);
+                }
+              const std::vector<double>& dj = ms.run(sources, rho);
+              for (std::size_t x = 0; x < lbj.size(); ++x)
+                lbj[x] = std::max(lbj[x], 2 * dj[x]);
+            }
+            for (int r : roots)
+              if ((J[static_cast<std::size_t>(r) * Wq + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1)
+                skip_bound[static_cast<std::size_t>(r)] =
+                    std::min(skip_bound[static_cast<std::size_t>(r)], lbj[static_cast<std::size_t>(r)]);
+          }
+        }
         double radius = rho;
-        std::size_t since = 0;
         // Lower bounds on the shortest closed walk with a non-zero class through each
         // vertex: a walk through q of length s, with a detour to root r and back, is one
         // through r, so s_q >= s_r - 2 d(r, q). A root whose bound exceeds 2 radius lies on
         // no loop this level must certify, and is skipped.
+        // Roots run in fixed blocks: within a block every root sees the radius and the
+        // bounds of the blocks before it, so the blocks' results (merged in root order)
+        // do not depend on how many workers share them.
         std::fill(lower.begin(), lower.end(), 0.0);
-        for (int r : roots) {
-          if (lower[static_cast<std::size_t>(r)] > 2 * radius) {
-            ++out.stats.skipped_roots;
+        const int nthreads = parallel ? workers : 1;
+        for (std::size_t b0 = 0; b0 < roots.size(); b0 += kRootBlock) {
+          block.clear();
+          for (std::size_t i = b0; i < std::min(roots.size(), b0 + kRootBlock); ++i) {
+            const int r = roots[i];
+            if (lower[static_cast<std::size_t>(r)] > 2 * radius)
+              ++out.stats.skipped_roots;
+            else if (skip_bound[static_cast<std::size_t>(r)] > 2 * radius)
+              ++out.stats.far_skipped_roots;
+            else
+              block.push_back(r);
+          }
+          if (block.empty())
             continue;
-          }
-          out.stats.settled_vertices += ts.run(r, kInf, &pool, &radius, &out.stats.candidates);
-          ++out.stats.phase2_roots;
-          const double sr = ts.bestWeight();
-          if (sr <= 2 * radius)
-            for (int q : ts.settledOrder()) {
-              const double b = sr - 2 * ts.dist(q);
-              if (b > lower[static_cast<std::size_t>(q)])
-                lower[static_cast<std::size_t>(q)] = b;
+          const double block_radius = radius;
+          std::vector<CandidatePool> lpools(static_cast<std::size_t>(nthreads), CandidatePool(Wq));
+          std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
+          runSlices(nthreads, block.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
+            TreeSearch& tt = t == 0 ? ts : *helpers[t - 1];
+            std::vector<double>& low = t == 0 ? lower_next : helper_lower[t - 1];
+            for (std::size_t i = b; i < e; ++i) {
+              settled_t[t] += tt.run(block[i], kInf, &lpools[t], &block_radius, &cand_t[t]);
+              const double sr = tt.bestWeight();
+              if (sr <= 2 * block_radius)
+                for (int q : tt.settledOrder()) {
+                  const double lb = sr - 2 * tt.dist(q);
+                  if (lb > low[static_cast<std::size_t>(q)])
+                    low[static_cast<std::size_t>(q)] = lb;
+                }
             }
-          if (++since >= 32) {
-            since = 0;
-            basis = greedyBasis(pool, Wq, gq);
-            L = basis.back().first.weight;
-            radius = std::min(rho, L / 2);
+          });
+          for (std::size_t t = 0; t < lpools.size(); ++t) {
+            lpools[t].forEach([&](const Word* key, const Candidate& cd) { pool.offer(key, cd); });
+            out.stats.settled_vertices += settled_t[t];
+            out.stats.candidates += cand_t[t];
           }
+          for (std::size_t q = 0; q < lower.size(); ++q) {
+            double x = lower_next[q];
+            for (const auto& hl : helper_lower)
+              x = std::max(x, hl[q]);
+            lower[q] = std::max(lower[q], x);
+          }
+          out.stats.phase2_roots += block.size();
+          basis = greedyBasis(pool, Wq, gq);
+          L = basis.back().first.weight;
+          radius = std::min(rho, L / 2);
         }
         ++out.stats.levels;
         basis = greedyBasis(pool, Wq, gq);
@@ -1462,9 +1770,9 @@ computeShortestBasis(const LoopComplex& c,
         rho = std::min(rho, L / 2);
         const double certified_length = 2 * rho;
         if (debug)
-          std::fprintf(stderr, "  level %zu: rho %.4g, g %d, support %zu, roots %zu (skipped so far %zu), L %.4g\n",
+          std::fprintf(stderr, "  level %zu: rho %.4g, g %d, support %zu, roots %zu (skipped so far %zu, far %zu), L %.4g, %.1f ms\n",
                        out.stats.levels, rho, gq, support.size(), roots.size(),
-                       out.stats.skipped_roots, L);
+                       out.stats.skipped_roots, out.stats.far_skipped_roots, L, msSince(t1));
         if (certified_length >= L) {
           for (const auto& b : basis)
             accepted.push_back(b.first);
@@ -1508,10 +1816,12 @@ computeShortestBasis(const LoopComplex& c,
         };
         std::vector<Word> yout(Wn);
         // Root classes, and the pool (candidates that vanish are in span(A)).
-        std::vector<Word> p0n(static_cast<std::size_t>(nc) * Wn);
-        for (int x = 0; x < nc; ++x)
-          project(&p0[static_cast<std::size_t>(x) * Wq], &p0n[static_cast<std::size_t>(x) * Wn]);
-        p0.swap(p0n);
+        for (auto& Pt : P) {
+          std::vector<Word> pn(static_cast<std::size_t>(nc) * Wn);
+          for (int x = 0; x < nc; ++x)
+            project(&Pt[static_cast<std::size_t>(x) * Wq], &pn[static_cast<std::size_t>(x) * Wn]);
+          Pt.swap(pn);
+        }
         CandidatePool npool(Wn);
         pool.forEach([&](const Word* key, const Candidate& cand) {
           project(key, yout.data());

@@ -860,6 +860,11 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     // Half of the time through the sparse first level (classes of any width).
     if (uniformInt(*rng, 0, 1) == 1)
       o2.dense_words_max = 0;
+    // Half of the time split over 1-4 workers even on these small components.
+    if (uniformInt(*rng, 0, 1) == 1) {
+      o2.threads = uniformInt(*rng, 1, 4);
+      o2.parallel_min_vertices = 0;
+    }
     ShortestBasisResult r2;
     computeShortestBasis(k, o2, r2);
     std::vector<double> l2;
@@ -872,6 +877,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     if (!same)
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +
                        (o2.dense_words_max == 0 ? " (sparse first level)" : "") +
+                       (o2.parallel_min_vertices == 0 ? " (" + std::to_string(o2.threads) + " workers)" : std::string()) +
                        ": expected lengths " + fmtList(ref.weights) + ", got " + fmtList(l2));
     if (!independentModBoundaries(k, r2.loops))
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +

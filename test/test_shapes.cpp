@@ -5,6 +5,7 @@
 #include <pcl_loops/delaunay_refine.h>
 #include <pcl_loops/mesh_io.h>
 #include <pcl_loops/short_loop_extractor.h>
+#include <pcl_loops/topology.h>
 
 #include "cloud_helpers.h"
 #include "shapes.h"
@@ -182,6 +183,59 @@ TEST(Shapes, YcbMugHandleLoop)
       const double rc = geo.axisDistance(l.center.x(), l.center.y());
       EXPECT_GT(rc, geo.body_radius - 0.01);
       EXPECT_LT(rc, geo.body_radius + 0.03);
+    }
+  }
+}
+
+// The exact search on complexes large enough for its levels, bounds and workers to
+// matter: the same loops for every worker count, and the plain exact method's total.
+TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
+{
+  struct Case
+  {
+    std::size_t points;
+    double factor;
+  };
+  for (const Case cs : {Case{2000, 8.0}, Case{2000, 4.0}, Case{3000, 6.0}}) {
+    auto cloud = toCloud(test::sampleTorus(1.0, 0.35, cs.points, 11));
+    DelaunayRefine<pcl::PointXYZ> refine;
+    refine.setInputCloud(cloud);
+    refine.setMaxEdgeLength(cs.factor * spacingOf(*cloud));
+    LoopComplex k;
+    ASSERT_TRUE(refine.compute(k)) << refine.getLastError();
+    const std::string where = std::to_string(cs.points) + " points, " + std::to_string(cs.factor) + " x spacing";
+
+    ShortestBasisOptions plain;
+    plain.pruning = false;
+    plain.threads = 1;
+    ShortestBasisResult ref;
+    computeShortestBasis(k, plain, ref);
+    ASSERT_GT(ref.rank, 0) << where;
+    double ref_total = 0;
+    for (const auto& l : ref.loops)
+      ref_total += l.length;
+
+    std::vector<ShortLoop> first;
+    for (int threads : {1, 2, 3}) {
+      ShortestBasisOptions o;
+      o.threads = threads;
+      o.parallel_min_vertices = 0;
+      ShortestBasisResult r;
+      computeShortestBasis(k, o, r);
+      ASSERT_EQ(r.rank, ref.rank) << where;
+      ASSERT_EQ(r.loops.size(), ref.loops.size()) << where;
+      double total = 0;
+      for (const auto& l : r.loops)
+        total += l.length;
+      EXPECT_NEAR(total, ref_total, 1e-9 * ref_total) << where << ", " << threads << " workers";
+      if (threads == 1) {
+        first = r.loops;
+        continue;
+      }
+      for (std::size_t i = 0; i < first.size(); ++i) {
+        EXPECT_EQ(r.loops[i].edges, first[i].edges) << where << ", loop " << i << ", " << threads << " workers";
+        EXPECT_EQ(r.loops[i].length, first[i].length);
+      }
     }
   }
 }

@@ -91,6 +91,13 @@ struct ShortestBasisOptions
   /** \brief Radius of the first, all-roots phase in units of the median edge length
    *  (0: automatic). Does not change the result, only the time. */
   double first_phase_radius = 0.0;
+  /** \brief Worker threads for the roots of a level (0: one per hardware thread, at
+   *  most 16; 1: the calling thread only). Roots are processed in fixed blocks whose
+   *  results are merged in root order, so the basis is the same for every count. */
+  int threads = 0;
+  /** \brief Components with fewer vertices run on the calling thread only (their
+   *  levels are too short to share). Does not change the result. */
+  std::size_t parallel_min_vertices = 2048;
 };
 
 /** \brief Work counters of a computeShortestBasis() run (for benchmarks). */
@@ -103,6 +110,9 @@ struct ShortestBasisStats
   std::size_t levels = 0;
   /** \brief Roots skipped by the detour lower bound. */
   std::size_t skipped_roots = 0;
+  /** \brief Roots skipped by the far-cut bound (distance to another representative's
+   *  support of every class they stand for). */
+  std::size_t far_skipped_roots = 0;
   std::size_t settled_vertices = 0;
   std::size_t candidates = 0;
   double annotation_ms = 0.0;
