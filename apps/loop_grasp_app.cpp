@@ -94,6 +94,8 @@ printHelp(std::ostream& out)
          "                          loop vertex)\n"
          "  --approximate           approximate loops (landmark roots), for huge clouds\n"
          "  --roots K               landmark roots per component with --approximate (32)\n"
+         "  --threads N             worker threads of the loop search (0 = all cores,\n"
+         "                          default; the loops do not depend on N)\n"
          "  --json FILE             write the JSON report to FILE ('-': stdout)\n"
          "  --render FILE.png       write a picture: three views, loops coloured\n"
          "  --render-size WxH       picture size in pixels (default 1500x560)\n"
@@ -184,7 +186,7 @@ int
 runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
 {
   const auto t_start = Clock::now();
-  ArgParser args({"-d", "--d-factor", "--min-loop-diameter", "--sample", "--seed", "--roots",
+  ArgParser args({"-d", "--d-factor", "--min-loop-diameter", "--sample", "--seed", "--roots", "--threads",
                   "--json", "--render", "--render-size", "--crop-box", "--voxel", "--sor",
                   "--hand", "--loop-point-step", "--render-hand", "--min-persistence", "--barcode",
                   "--max-memory"},
@@ -207,11 +209,11 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   const std::string input = args.positionals()[0];
 
   double d = 0, d_factor = kDefaultDFactor, min_diam = kDefaultMinLoopDiameter;
-  double sample = 0, seed = 1, roots = 32;
+  double sample = 0, seed = 1, roots = 32, threads = 0;
   if (!args.number("-d", d, error) || !args.number("--d-factor", d_factor, error) ||
       !args.number("--min-loop-diameter", min_diam, error) ||
       !args.number("--sample", sample, error) || !args.number("--seed", seed, error) ||
-      !args.number("--roots", roots, error))
+      !args.number("--roots", roots, error) || !args.number("--threads", threads, error))
     return usage_error(error);
   if (args.has("-d") && !(std::isfinite(d) && d > 0))
     return usage_error("-d must be a finite length > 0 (metres), got " + args.value("-d"));
@@ -225,6 +227,8 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
     return usage_error("--seed must be a whole number in [0, 2^32)");
   if (!(roots >= 1 && roots <= 1e6 && roots == std::floor(roots)))
     return usage_error("--roots must be a whole number >= 1");
+  if (!(threads >= 0 && threads <= 1024 && threads == std::floor(threads)))
+    return usage_error("--threads must be a whole number in [0, 1024] (0 = all cores)");
   // d: given (-d), a multiple of the spacing (--d-factor), or chosen from the barcode
   // (--auto-d, the default).
   if (args.has("--auto-d") && (args.has("-d") || args.has("--d-factor")))
@@ -437,6 +441,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   extractor.setMinLoopDiameter(min_diam);
   extractor.setExact(!args.has("--approximate"));
   extractor.setApproximateRoots(static_cast<int>(roots));
+  extractor.setNumberOfThreads(static_cast<unsigned>(threads));
   extractor.setFiltrationPersistence(persistence);
   extractor.setMinPersistence(min_persistence * spacing);
   std::vector<Loop> loops;
@@ -626,6 +631,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
                      {"mean_spacing", spacing},
                      {"min_loop_diameter", min_diam},
                      {"exact", extractor.isExact()},
+                     {"threads", static_cast<unsigned>(threads)},
                      {"filters", filters},
                      {"units", "metres"}};
   if (info.sampled)

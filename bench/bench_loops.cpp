@@ -50,6 +50,16 @@ rssKb()
   return 0;
 }
 
+/** CPU time of the whole process (all threads), ms. */
+double
+cpuMs()
+{
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return 1e3 * static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-3 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 long
 peakKb()
 {
@@ -82,7 +92,7 @@ usage()
 {
   std::fprintf(stderr,
                "usage: pcl_loops_bench --shape torus|mug --points N --factor F\n"
-               "                       [--mesh MUG.ply] [--seed S] [--plain | --approximate |\n"
+               "                       [--mesh MUG.ply] [--seed S] [--threads N] [--plain | --approximate |\n"
                "                        --cgal-only | --barcode] [--hand NAME [--min-loop-diameter X]]\n"
                "  --hand: the whole pipeline through the PCL classes (K_d, loops above the\n"
                "  minimum diameter, slice volumes and grasp frames for that hand)\n");
@@ -99,6 +109,7 @@ main(int argc, char** argv)
   double factor = 8;
   unsigned seed = 1;
   bool plain = false, approximate = false, cgal_only = false, barcode = false;
+  int threads = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -126,6 +137,8 @@ main(int argc, char** argv)
       cgal_only = true;
     else if (a == "--barcode")
       barcode = true;
+    else if (a == "--threads")
+      threads = std::atoi(next());
     else if (a == "--hand")
       hand_name = next();
     else if (a == "--min-loop-diameter")
@@ -200,6 +213,7 @@ main(int argc, char** argv)
     ex.setInputComplex(complex);
     ex.setMinLoopDiameter(min_diameter);
     ex.setExact(!approximate);
+    ex.setNumberOfThreads(static_cast<unsigned>(threads));
     std::vector<pcl_loops::Loop> loops;
     ex.compute(loops);
     const auto t2 = Clock::now();
@@ -285,9 +299,12 @@ main(int argc, char** argv)
   ShortestBasisOptions opt;
   opt.pruning = !plain;
   opt.exact = !approximate;
+  opt.threads = threads;
   ShortestBasisResult res;
+  const double cpu1 = cpuMs();
   computeShortestBasis(c, opt, res);
   const auto t2 = Clock::now();
+  const double loop_cpu = cpuMs() - cpu1;
   const long peak = peakKb();
   double total = 0;
   for (const auto& l : res.loops)
@@ -300,14 +317,14 @@ main(int argc, char** argv)
               "\"components\":%d,\"rank\":%d,\"basis_length\":%.10g,"
               "\"triangulation_ms\":%.2f,\"extraction_ms\":%.2f,\"delaunay_stage_ms\":%.2f,"
               "\"annotation_ms\":%.2f,\"search_ms\":%.2f,\"loop_stage_ms\":%.2f,"
-              "\"roots\":%zu,\"settled\":%zu,\"complex_bytes\":%zu,"
+              "\"loop_stage_cpu_ms\":%.2f,\"threads\":%d,\"roots\":%zu,\"settled\":%zu,\"complex_bytes\":%zu,"
               "\"rss_before_kb\":%ld,\"peak_rss_kb\":%ld,\"peak_above_input_bytes_per_point\":%.1f}\n",
               shape.c_str(), pts.size(), factor,
               plain ? "plain" : approximate ? "approximate" : "exact", spacing, d,
               c.numVertices(), c.edges.size(), c.triangles.size(), c.num_tetrahedra,
               res.num_components, res.rank, total, ds.triangulation_ms, ds.extraction_ms,
-              ms(t0, t1), res.stats.annotation_ms, res.stats.search_ms, ms(t1, t2),
-              res.stats.phase1_roots + res.stats.phase2_roots, res.stats.settled_vertices,
+              ms(t0, t1), res.stats.annotation_ms, res.stats.search_ms, ms(t1, t2), loop_cpu,
+              threads, res.stats.phase1_roots + res.stats.phase2_roots, res.stats.settled_vertices,
               c.memoryBytes(), rss0, peak,
               1024.0 * static_cast<double>(peak - rss0) / static_cast<double>(pts.size()));
   return 0;

@@ -488,9 +488,13 @@ struct Component
 {
   std::vector<int> vertices;      // local -> global vertex
   std::vector<int> offsets;       // local CSR
-  std::vector<int> nbr;           // neighbour (local)
-  std::vector<int> nbr_edge;      // local edge id
-  std::vector<double> nbr_len;    // edge length
+  struct Arc
+  {
+    int to;     // neighbour (local)
+    int edge;   // local edge id
+    double len; // edge length
+  };
+  std::vector<Arc> arcs;          // local CSR, one cache line per four arcs
   std::vector<int> edge_global;   // local edge -> global edge
   std::vector<int> ann_offsets;   // local edge -> sparse annotation (local class ids)
   std::vector<int> ann_ids;
@@ -565,6 +569,31 @@ private:
   std::size_t size_ = 0;
 };
 
+/** Lower bound h(x) on the rest of a closed walk through the root r and x that a level
+ *  needs r for: min over the classes j that r stands for of
+ *  max over far representatives t of D_j^t(x) + D_j^t(r), where D_j^t = distance to the
+ *  ends of that representative's support of bit j (a walk with bit j meets it). */
+struct PrunePotential
+{
+  std::vector<const float*> dist;   // D_j^t arrays
+  std::vector<double> at_root;      // D_j^t(r)
+  std::vector<std::size_t> group_end; // terms of class group g end here
+  double
+  operator()(int x) const
+  {
+    double h = kInf;
+    std::size_t b = 0;
+    for (std::size_t e : group_end) {
+      double m = 0;
+      for (std::size_t k = b; k < e; ++k)
+        m = std::max(m, static_cast<double>(dist[k][x]) + at_root[k]);
+      h = std::min(h, m);
+      b = e;
+    }
+    return h;
+  }
+};
+
 /** Radius-limited Dijkstra with accumulated classes, reusable across roots. */
 class TreeSearch
 {
@@ -583,7 +612,7 @@ public:
    *  while running through \a current_radius (nullptr: fixed). Returns settled count. */
   std::size_t
   run(int root, double radius, CandidatePool* pool, const double* current_radius,
-      std::size_t* candidates)
+      std::size_t* candidates, const PrunePotential* prune = nullptr)
   {
     reset();
     best_weight_ = kInf;
@@ -611,18 +640,18 @@ public:
         // Tree only (tracing): no classes, no candidates.
         const double dv0 = dist_[vs];
         for (int i = c_.offsets[vs]; i < c_.offsets[vs + 1]; ++i) {
-          const int w = c_.nbr[static_cast<std::size_t>(i)];
+          const int w = c_.arcs[static_cast<std::size_t>(i)].to;
           const std::size_t ws = static_cast<std::size_t>(w);
           if (slot_[ws] >= 0)
             continue;
-          const double nd = dv0 + c_.nbr_len[static_cast<std::size_t>(i)];
+          const double nd = dv0 + c_.arcs[static_cast<std::size_t>(i)].len;
           if (nd > lim || !(nd < dist_[ws]))
             continue;
           if (dist_[ws] == kInf)
             touched_.push_back(w);
           dist_[ws] = nd;
           parent_[ws] = v;
-          parent_edge_[ws] = c_.nbr_edge[static_cast<std::size_t>(i)];
+          parent_edge_[ws] = c_.arcs[static_cast<std::size_t>(i)].edge;
           heap_.push(nd, w);
         }
         continue;
@@ -639,9 +668,9 @@ public:
         std::fill(pv, pv + W, Word(0));
       const double dv = dist_[vs];
       for (int i = c_.offsets[vs]; i < c_.offsets[vs + 1]; ++i) {
-        const int w = c_.nbr[static_cast<std::size_t>(i)];
+        const int w = c_.arcs[static_cast<std::size_t>(i)].to;
         const std::size_t ws = static_cast<std::size_t>(w);
-        const int e = c_.nbr_edge[static_cast<std::size_t>(i)];
+        const int e = c_.arcs[static_cast<std::size_t>(i)].edge;
         if (slot_[ws] >= 0) {
           // Both ends settled: a non-tree edge closes a candidate cycle.
           if (pool && e != parent_edge_[vs]) {
@@ -655,7 +684,7 @@ public:
               nonzero |= key[x] != 0;
             if (nonzero) {
               Candidate cand;
-              cand.weight = dv + c_.nbr_len[static_cast<std::size_t>(i)] + dist_[ws];
+              cand.weight = dv + c_.arcs[static_cast<std::size_t>(i)].len + dist_[ws];
               cand.root = root;
               cand.u = w;
               cand.v = v;
@@ -668,9 +697,14 @@ public:
           }
           continue;
         }
-        const double nd = dv + c_.nbr_len[static_cast<std::size_t>(i)];
+        const double nd = dv + c_.arcs[static_cast<std::size_t>(i)].len;
         if (nd > lim)
           continue; // never settled in this run
+        // Outside the corridor: no walk through w that this root is needed for is
+        // within 2 lim (and none of the tree paths to such walks passes w: the bound
+        // only grows along shortest paths, h being 1-Lipschitz).
+        if (prune && nd + (*prune)(w) > 2 * lim)
+          continue;
         if (nd < dist_[ws]) {
           if (dist_[ws] == kInf)
             touched_.push_back(w);
@@ -789,8 +823,8 @@ public:
       if (top.first > dist_[vs])
         continue;
       for (int i = c_.offsets[vs]; i < c_.offsets[vs + 1]; ++i) {
-        const std::size_t ws = static_cast<std::size_t>(c_.nbr[static_cast<std::size_t>(i)]);
-        const double nd = top.first + c_.nbr_len[static_cast<std::size_t>(i)];
+        const std::size_t ws = static_cast<std::size_t>(c_.arcs[static_cast<std::size_t>(i)].to);
+        const double nd = top.first + c_.arcs[static_cast<std::size_t>(i)].len;
         if (nd > radius || !(nd < dist_[ws]))
           continue;
         if (dist_[ws] == kInf)
@@ -985,9 +1019,7 @@ makeComponent(const LoopComplex& c,
     comp.offsets[lv + 1] = comp.offsets[lv] + (c.adjacency_offsets[static_cast<std::size_t>(v) + 1] -
                                                c.adjacency_offsets[static_cast<std::size_t>(v)]);
   }
-  comp.nbr.resize(static_cast<std::size_t>(comp.offsets.back()));
-  comp.nbr_edge.resize(comp.nbr.size());
-  comp.nbr_len.resize(comp.nbr.size());
+  comp.arcs.resize(static_cast<std::size_t>(comp.offsets.back()));
   for (std::size_t lv = 0; lv < ordered.size(); ++lv) {
     const int v = ordered[lv];
     int k = comp.offsets[lv];
@@ -995,10 +1027,10 @@ makeComponent(const LoopComplex& c,
          i < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++i, ++k) {
       const int e = c.adjacency_edges[static_cast<std::size_t>(i)];
       const int w = c.otherEnd(e, v);
-      comp.nbr[static_cast<std::size_t>(k)] = global_to_local[static_cast<std::size_t>(w)];
-      comp.nbr_edge[static_cast<std::size_t>(k)] = static_cast<int>(
+      comp.arcs[static_cast<std::size_t>(k)].to = global_to_local[static_cast<std::size_t>(w)];
+      comp.arcs[static_cast<std::size_t>(k)].edge = static_cast<int>(
           std::lower_bound(edges.begin(), edges.end(), e) - edges.begin());
-      comp.nbr_len[static_cast<std::size_t>(k)] = c.edges[static_cast<std::size_t>(e)].length;
+      comp.arcs[static_cast<std::size_t>(k)].len = c.edges[static_cast<std::size_t>(e)].length;
     }
   }
   return comp;
@@ -1183,9 +1215,9 @@ public:
       const double dv = dist_[vs];
       const auto pv = off_.back();
       for (int i = c_.offsets[vs]; i < c_.offsets[vs + 1]; ++i) {
-        const int w = c_.nbr[static_cast<std::size_t>(i)];
+        const int w = c_.arcs[static_cast<std::size_t>(i)].to;
         const std::size_t ws = static_cast<std::size_t>(w);
-        const int e = c_.nbr_edge[static_cast<std::size_t>(i)];
+        const int e = c_.arcs[static_cast<std::size_t>(i)].edge;
         if (slot_[ws] >= 0) {
           if (e == parent_edge_[vs])
             continue;
@@ -1199,7 +1231,7 @@ public:
                     key_);
           if (!key_.empty()) {
             Candidate cand;
-            cand.weight = dv + c_.nbr_len[static_cast<std::size_t>(i)] + dist_[ws];
+            cand.weight = dv + c_.arcs[static_cast<std::size_t>(i)].len + dist_[ws];
             cand.root = root;
             cand.u = w;
             cand.v = v;
@@ -1210,7 +1242,7 @@ public:
           }
           continue;
         }
-        const double nd = dv + c_.nbr_len[static_cast<std::size_t>(i)];
+        const double nd = dv + c_.arcs[static_cast<std::size_t>(i)].len;
         if (nd > radius || !(nd < dist_[ws]))
           continue;
         if (dist_[ws] == kInf)
@@ -1581,6 +1613,9 @@ computeShortestBasis(const LoopComplex& c,
         }
       std::vector<double> lower_next(static_cast<std::size_t>(nc), 0.0);
       std::vector<double> skip_bound(static_cast<std::size_t>(nc), 0.0);
+      std::vector<Word> J;                          // classes each root stands for
+      std::vector<std::vector<float>> far_dist;     // D_j^t (corridor potentials)
+      std::vector<std::vector<std::size_t>> far_of_class;
       MultiSourceSearch ms(comp);
       std::vector<int> block;
       while (true) {
@@ -1604,12 +1639,12 @@ computeShortestBasis(const LoopComplex& c,
           for (int x = 0; x < nc; ++x)
             for (int i = comp.offsets[static_cast<std::size_t>(x)];
                  i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
-              const int y = comp.nbr[static_cast<std::size_t>(i)];
+              const int y = comp.arcs[static_cast<std::size_t>(i)].to;
               if (y < x)
                 continue;
               for (std::size_t w = 0; w < Wq; ++w)
                 v[w] = Pt[static_cast<std::size_t>(x) * Wq + w] ^ Pt[static_cast<std::size_t>(y) * Wq + w];
-              ts.xorAnnotation(comp.nbr_edge[static_cast<std::size_t>(i)], v.data());
+              ts.xorAnnotation(comp.arcs[static_cast<std::size_t>(i)].edge, v.data());
               bool nonzero = false;
               for (std::size_t w = 0; w < Wq; ++w)
                 for (Word bits = v[w]; bits; bits &= bits - 1) {
@@ -1672,8 +1707,11 @@ computeShortestBasis(const LoopComplex& c,
         // sb(r) = min over j in J(r) of the best such bound: if sb(r) > 2 radius, every
         // walk through r that this level needs r for is longer than 2 radius.
         std::fill(skip_bound.begin(), skip_bound.end(), 0.0);
+        J.assign(static_cast<std::size_t>(nc) * Wq, 0);
+        far_dist.clear();
+        far_of_class.assign(static_cast<std::size_t>(gq), {});
+        const bool corridors = K > 1 && gq <= 8;
         if (K > 1 && gq <= 16) {
-          std::vector<Word> J(static_cast<std::size_t>(nc) * Wq, 0);
           for (int r : roots)
             chosen[static_cast<std::size_t>(r)] = 1;
           for (std::size_t k = 0; k < support.size(); ++k)
@@ -1701,6 +1739,19 @@ computeShortestBasis(const LoopComplex& c,
               const std::vector<double>& dj = ms.run(sources, rho);
               for (std::size_t x = 0; x < lbj.size(); ++x)
                 lbj[x] = std::max(lbj[x], 2 * dj[x]);
+              if (corridors) {
+                // Kept as floats rounded down (beyond rho only "> rho" is known).
+                std::vector<float> f(static_cast<std::size_t>(nc));
+                for (std::size_t x = 0; x < f.size(); ++x) {
+                  const double dx = std::min(dj[x], rho);
+                  float fx = static_cast<float>(dx);
+                  if (static_cast<double>(fx) > dx)
+                    fx = std::nextafter(fx, 0.0f);
+                  f[x] = fx;
+                }
+                far_of_class[static_cast<std::size_t>(j)].push_back(far_dist.size());
+                far_dist.push_back(std::move(f));
+              }
             }
             for (int r : roots)
               if ((J[static_cast<std::size_t>(r) * Wq + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1)
@@ -1737,9 +1788,31 @@ computeShortestBasis(const LoopComplex& c,
           runSlices(nthreads, block.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
             TreeSearch& tt = t == 0 ? ts : *helpers[t - 1];
             std::vector<double>& low = t == 0 ? lower_next : helper_lower[t - 1];
+            PrunePotential pot;
             for (std::size_t i = b; i < e; ++i) {
-              settled_t[t] += tt.run(block[i], kInf, &lpools[t], &block_radius, &cand_t[t]);
-              const double sr = tt.bestWeight();
+              const int r = block[i];
+              // The corridor of r: classes J(r), each with its far representatives.
+              pot.dist.clear();
+              pot.at_root.clear();
+              pot.group_end.clear();
+              bool all_classes = true;
+              for (int j = 0; j < gq; ++j) {
+                const bool in = (J[static_cast<std::size_t>(r) * Wq + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1;
+                all_classes &= in;
+                if (!in || far_of_class.empty())
+                  continue;
+                for (std::size_t a : far_of_class[static_cast<std::size_t>(j)]) {
+                  pot.dist.push_back(far_dist[a].data());
+                  pot.at_root.push_back(static_cast<double>(far_dist[a][static_cast<std::size_t>(r)]));
+                }
+                pot.group_end.push_back(pot.dist.size());
+              }
+              const bool use_pot = !pot.group_end.empty() && pot.group_end.front() > 0 &&
+                                   std::adjacent_find(pot.group_end.begin(), pot.group_end.end()) == pot.group_end.end();
+              settled_t[t] += tt.run(r, kInf, &lpools[t], &block_radius, &cand_t[t], use_pot ? &pot : nullptr);
+              // With a corridor, the lightest candidate is the shortest walk through r
+              // only when r stands for every class.
+              const double sr = use_pot && !all_classes ? kInf : tt.bestWeight();
               if (sr <= 2 * block_radius)
                 for (int q : tt.settledOrder()) {
                   const double lb = sr - 2 * tt.dist(q);

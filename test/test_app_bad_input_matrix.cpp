@@ -523,7 +523,8 @@ apps()
         {"--d-factor", "nan"}, {"--min-loop-diameter", "-1"}, {"--min-loop-diameter", "nan"},
         {"--min-loop-diameter", "inf"}, {"--voxel", "0"}, {"--voxel", "-1"}, {"--voxel", "inf"},
         {"--loop-point-step", "-0.01"}, {"--loop-point-step", "nan"}, {"--sample", "0"},
-        {"--roots", "0"}, {"-d", "abc"}}},
+        {"--roots", "0"}, {"--threads", "-1"}, {"--threads", "2.5"}, {"--threads", "nan"},
+        {"-d", "abc"}}},
       {"pcl_loop_sample",
        [](const std::vector<std::string>& a, const fs::path& dir) {
          return runExecutable(appPath("pcl_loop_sample"), a, dir);

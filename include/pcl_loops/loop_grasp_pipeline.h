@@ -128,6 +128,12 @@ public:
   {
     return auto_d_;
   }
+  /** \brief Worker threads of the loop search (0 = all hardware threads, default). */
+  inline void
+  setNumberOfThreads(unsigned int threads)
+  {
+    threads_ = threads;
+  }
   /** \brief Drop loops whose class persists less than \a length (metres; needs auto d
    *  or setComputePersistence(true); default 0). */
   inline void
@@ -218,6 +224,7 @@ protected:
   bool compute_persistence_ = false;
   AutoDOptions auto_options_;
   double min_persistence_ = 0.0;
+  unsigned int threads_ = 0;
   double min_loop_diameter_ = 0.0;
   double loop_point_step_ = 0.0;
   int tangent_window_ = 2;

@@ -4,6 +4,7 @@
  */
 #pragma once
 
+#include <algorithm>
 #include <pcl_loops/delaunay_refine.h>
 #include <pcl_loops/pcl_loops_exports.h>
 #include <pcl_loops/topology.h>
@@ -117,6 +118,19 @@ public:
   isExact() const
   {
     return options_.exact;
+  }
+  /** \brief Worker threads of the exact search (PCL's setNumberOfThreads convention:
+   *  0 = one per hardware thread, the default; 1 = the calling thread only). The loops
+   *  are the same for every count. */
+  inline void
+  setNumberOfThreads(unsigned int threads)
+  {
+    options_.threads = static_cast<int>(std::min(threads, 1024u));
+  }
+  inline unsigned int
+  getNumberOfThreads() const
+  {
+    return static_cast<unsigned int>(options_.threads);
   }
   /** \brief Landmark roots per component in approximate mode (default 32). */
   inline void

@@ -73,6 +73,7 @@ pcl_loops::LoopGraspPipeline<PointT>::compute(LoopGraspResult& result)
   extractor.setMinLoopDiameter(min_loop_diameter_);
   extractor.setFiltrationPersistence(result.persistence);
   extractor.setMinPersistence(min_persistence_);
+  extractor.setNumberOfThreads(threads_);
   std::vector<Loop> loops;
   if (!extractor.compute(loops))
     return fail("loop stage: " + extractor.getLastError());
