@@ -416,7 +416,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   DelaunayRefine<pcl::PointXYZ> refine;
   refine.setInputCloud(cloud);
   refine.setMaxEdgeLength(d);
-  refine.setKeepTetrahedra(false);
+  // Tetrahedra kept: the loop stage clears positive triangles with them.
   refine.setAutoMaxEdgeLength(auto_d);
   refine.setComputePersistence(want_persistence);
   refine.setMemoryLimit(static_cast<std::size_t>(max_memory_mb * 1024.0 * 1024.0));

@@ -203,7 +203,6 @@ main(int argc, char** argv)
     pcl_loops::DelaunayRefine<pcl::PointXYZ> refine;
     refine.setInputCloud(cloud);
     refine.setMaxEdgeLength(d);
-    refine.setKeepTetrahedra(false);
     auto complex = std::make_shared<LoopComplex>();
     if (!refine.compute(*complex))
       return 3;
@@ -291,7 +290,7 @@ main(int argc, char** argv)
   DelaunayStats ds;
   std::string err;
   const auto t0 = Clock::now();
-  if (!buildDelaunayComplex(&pts[0][0], pts.size(), nullptr, d, c, &err, false, &ds)) {
+  if (!buildDelaunayComplex(&pts[0][0], pts.size(), nullptr, d, c, &err, true, &ds)) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return 3;
   }

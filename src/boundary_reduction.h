@@ -91,7 +91,10 @@ struct BoundaryReduction
  *  cofaces, and it is positive exactly when they were in different components (adding
  *  it forward splits the complement, closing a void). Needs every tetrahedron of the
  *  complex in c.tetrahedra and a 3-dimensional complex; returns false (flags untouched)
- *  otherwise. */
+ *  otherwise. On a subcomplex such as K_d, every coface it lacks counts as the outside:
+ *  that partition is coarser than the true complement's, so every flagged triangle is
+ *  positive (a few positive ones, e.g. one closing a void that K_d never fills, may go
+ *  unflagged and are reduced as usual). */
 bool
 positiveTriangles(const LoopComplex& c, std::vector<char>& positive);
 

@@ -200,9 +200,17 @@ computeAnnotation(const LoopComplex& c, Annotation& out)
 
   // 1.-2. Spanning forest in filtration order (tree edges get a(e) = 0) and the
   //        persistence reduction of the triangles (see boundary_reduction.h).
+  //        With the tetrahedra at hand, positive triangles are found first by the dual
+  //        union-find (every tetrahedron of K_d and one "outside" for all the rest, a
+  //        coarser partition than the true complement's, so a triangle it calls
+  //        positive is positive) and skipped ("clearing"): their columns would reduce
+  //        to zero, and they are most of the reduction's work.
   UnionFind uf(n);
   detail::BoundaryReduction red;
-  red.compute(c, uf);
+  std::vector<char> positive;
+  const bool cleared = detail::positiveTriangles(c, positive);
+  red.compute(c, uf, cleared ? &positive : nullptr);
+  positive = std::vector<char>();
   const std::vector<int>& nt_index = red.nt_index;
   const std::vector<int>& nt_edge = red.nt_edge;
   const std::vector<int>& red_data = red.red_data;
@@ -1484,8 +1492,8 @@ computeShortestBasis(const LoopComplex& c,
       }
       sparse_certified = 2 * rho_s;
       if (debug)
-        std::fprintf(stderr, "  sparse level: rho %.4g, certified %zu of %d, pool %zu\n", rho_s,
-                     certified_here, g, all.size());
+        std::fprintf(stderr, "  sparse level: rho %.4g, certified %zu of %d, pool %zu, %.1f ms\n", rho_s,
+                     certified_here, g, all.size(), msSince(t1));
       if (static_cast<int>(certified_here) == g) {
         sparse_done = true;
         break;
@@ -1556,13 +1564,15 @@ computeShortestBasis(const LoopComplex& c,
       //    a'_t(e) = P_t(u) + P_t(v) + a(e), and each class may take its thinnest one.
       std::size_t Wq = W; // words of the current class space (H1 modulo certified)
       int gq = g;
-      const int max_trees = Wq <= 4 ? 3 : 1;
       std::vector<std::vector<Word>> P;
-      {
-        std::vector<double> mind(static_cast<std::size_t>(nc), kInf);
-        int troot = 0;
-        for (int t = 0; t < max_trees; ++t) {
-          out.stats.settled_vertices += ts.run(troot, kInf, &pool, nullptr, &out.stats.candidates);
+      std::vector<double> mind(static_cast<std::size_t>(nc), kInf);
+      int next_tree_root = 0;
+      // Up to three trees while the classes are narrow (their P_t cost Wq words per
+      // vertex each): the first now, the others as soon as Wq <= 4 (after a level's
+      // projection, in the quotient coordinates of that moment).
+      auto addTrees = [&](int upto) {
+        while (static_cast<int>(P.size()) < upto && next_tree_root >= 0) {
+          out.stats.settled_vertices += ts.run(next_tree_root, kInf, &pool, nullptr, &out.stats.candidates);
           P.emplace_back(static_cast<std::size_t>(nc) * Wq);
           int far = -1;
           double fd = 0;
@@ -1574,12 +1584,11 @@ computeShortestBasis(const LoopComplex& c,
               far = x;
             }
           }
-          if (far < 0)
-            break;
-          troot = far;
+          next_tree_root = far;
         }
-      }
-      const int K = static_cast<int>(P.size());
+      };
+      addTrees(Wq <= 4 ? 3 : 1);
+      int K = static_cast<int>(P.size());
       basis = greedyBasis(pool, Wq, gq);
       double L = basis.back().first.weight;
       std::vector<Candidate> accepted; // certified loops, shortest first
@@ -1622,6 +1631,13 @@ computeShortestBasis(const LoopComplex& c,
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
           std::fill(hl.begin(), hl.end(), 0.0);
+        if (Wq <= 4 && K < 3) {
+          addTrees(3);
+          K = static_cast<int>(P.size());
+          basis = greedyBasis(pool, Wq, gq);
+          L = basis.back().first.weight;
+          rho = std::min(rho, L / 2);
+        }
         support.clear();
         std::fill(sdeg.begin(), sdeg.end(), 0);
         v.assign(Wq, 0);
@@ -1711,7 +1727,7 @@ computeShortestBasis(const LoopComplex& c,
         far_dist.clear();
         far_of_class.assign(static_cast<std::size_t>(gq), {});
         const bool corridors = K > 1 && gq <= 8;
-        if (K > 1 && gq <= 16) {
+        if (K > 1) {
           for (int r : roots)
             chosen[static_cast<std::size_t>(r)] = 1;
           for (std::size_t k = 0; k < support.size(); ++k)
@@ -1719,14 +1735,23 @@ computeShortestBasis(const LoopComplex& c,
               if (chosen[static_cast<std::size_t>(end)])
                 for (std::size_t w = 0; w < Wq; ++w)
                   J[static_cast<std::size_t>(end) * Wq + w] |= support_mask[k][w];
+          // Roots per class.
+          std::vector<std::vector<int>> roots_of(static_cast<std::size_t>(gq));
           for (int r : roots) {
             chosen[static_cast<std::size_t>(r)] = 0;
             skip_bound[static_cast<std::size_t>(r)] = kInf;
+            for (std::size_t w = 0; w < Wq; ++w)
+              for (Word bits = J[static_cast<std::size_t>(r) * Wq + w]; bits; bits &= bits - 1)
+                roots_of[w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))].push_back(r);
           }
-          std::vector<double> lbj(static_cast<std::size_t>(nc));
+          std::vector<double> lbj(static_cast<std::size_t>(nc), 0.0);
           std::vector<int> sources;
           for (int j = 0; j < gq; ++j) {
-            std::fill(lbj.begin(), lbj.end(), 0.0);
+            const auto& rj = roots_of[static_cast<std::size_t>(j)];
+            if (rj.empty())
+              continue;
+            for (int r : rj)
+              lbj[static_cast<std::size_t>(r)] = 0.0;
             for (int t = 0; t < K; ++t) {
               if (t == pick[static_cast<std::size_t>(j)])
                 continue;
@@ -1737,8 +1762,8 @@ computeShortestBasis(const LoopComplex& c,
                   sources.push_back(se.y);
                 }
               const std::vector<double>& dj = ms.run(sources, rho);
-              for (std::size_t x = 0; x < lbj.size(); ++x)
-                lbj[x] = std::max(lbj[x], 2 * dj[x]);
+              for (int r : rj)
+                lbj[static_cast<std::size_t>(r)] = std::max(lbj[static_cast<std::size_t>(r)], 2 * dj[static_cast<std::size_t>(r)]);
               if (corridors) {
                 // Kept as floats rounded down (beyond rho only "> rho" is known).
                 std::vector<float> f(static_cast<std::size_t>(nc));
@@ -1753,10 +1778,9 @@ computeShortestBasis(const LoopComplex& c,
                 far_dist.push_back(std::move(f));
               }
             }
-            for (int r : roots)
-              if ((J[static_cast<std::size_t>(r) * Wq + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1)
-                skip_bound[static_cast<std::size_t>(r)] =
-                    std::min(skip_bound[static_cast<std::size_t>(r)], lbj[static_cast<std::size_t>(r)]);
+            for (int r : rj)
+              skip_bound[static_cast<std::size_t>(r)] =
+                  std::min(skip_bound[static_cast<std::size_t>(r)], lbj[static_cast<std::size_t>(r)]);
           }
         }
         double radius = rho;
@@ -1857,7 +1881,12 @@ computeShortestBasis(const LoopComplex& c,
         while (next < basis.size() && basis[next].first.weight <= certified_length)
           ++next;
         const double w_next = next < basis.size() ? basis[next].first.weight : L;
-        rho = std::min(L / 2, std::max(w_next / 2, 2.0 * rho));
+        // With many classes left, at least doubling keeps the levels few; with a few
+        // left, exactly w_next / 2 (which certifies that loop at least): a level's cost
+        // grows with its radius, and its far-cut bounds and corridors tighten as the
+        // radius approaches the loops' half lengths.
+        const bool few_left = gq - static_cast<int>(next) <= 16;
+        rho = std::min(L / 2, few_left ? w_next / 2 : std::max(w_next / 2, 2.0 * rho));
         if (next == 0)
           continue;
         for (std::size_t i = 0; i < next; ++i)

@@ -107,3 +107,21 @@ TEST_F(Determinism, SameReportWithOneAndTwoThreads)
                                         << " (OMP_NUM_THREADS alternates 1, 2)";
   }
 }
+
+// The loop search's own workers (--threads): the same loops, grasps and rejections for
+// every count; only parameters.threads (the request) differs.
+TEST_F(Determinism, SameReportForEveryLoopSearchWorkerCount)
+{
+  std::vector<nlohmann::json> reports;
+  for (const char* threads : {"1", "2", "3", "0"}) {
+    const std::string out = path(std::string("w") + threads + ".json");
+    runApp({kSample, "--quiet", "--no-timings", "--all-hands", "--threads", threads, "--json", out});
+    auto j = nlohmann::json::parse(readAll(out));
+    EXPECT_EQ(j["parameters"]["threads"].get<int>(), std::atoi(threads));
+    j["parameters"].erase("threads");
+    reports.push_back(std::move(j));
+  }
+  ASSERT_GT(reports[0]["loops"].size(), 0u);
+  for (std::size_t i = 1; i < reports.size(); ++i)
+    EXPECT_EQ(reports[i].dump(), reports[0].dump()) << "report " << i;
+}

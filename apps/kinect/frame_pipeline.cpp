@@ -94,7 +94,6 @@ processCluster(ClusterResult& c, const FramePipelineOptions& o)
     DelaunayRefine<pcl::PointXYZ> refine;
     refine.setInputCloud(c.cloud);
     refine.setMaxEdgeLength(c.d);
-    refine.setKeepTetrahedra(false);
     refine.setAutoMaxEdgeLength(o.auto_d);
     c.grasps.complex = std::make_shared<LoopComplex>();
     ok = refine.compute(*c.grasps.complex);
