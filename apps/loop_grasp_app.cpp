@@ -94,8 +94,9 @@ printHelp(std::ostream& out)
          "                          loop vertex)\n"
          "  --approximate           approximate loops (landmark roots), for huge clouds\n"
          "  --roots K               landmark roots per component with --approximate (32)\n"
-         "  --threads N             worker threads of the loop search (0 = all cores,\n"
-         "                          default; the loops do not depend on N)\n"
+         "  --threads N             worker threads of the loop search and the slice\n"
+         "                          volumes (0 = all cores, default; the results do not\n"
+         "                          depend on N)\n"
          "  --json FILE             write the JSON report to FILE ('-': stdout)\n"
          "  --render FILE.png       write a picture: three views, loops coloured\n"
          "  --render-size WxH       picture size in pixels (default 1500x560)\n"
@@ -486,6 +487,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
       slicer.setLoopPointStep(loop_step);
       slicer.setMaxExtent(hr.search_radius);
       slicer.setSearchMethod(tree);
+      slicer.setNumberOfThreads(static_cast<unsigned>(threads));
       if (!slicer.compute(hr.volumes)) {
         pcl::console::setVerbosityLevel(level);
         err << "pcl_loop_grasp: slice volumes for " << hand.name << ": " << slicer.getLastError()

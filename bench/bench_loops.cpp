@@ -229,6 +229,7 @@ main(int argc, char** argv)
     slicer.setExtentLimit(hand.phi);
     slicer.setMaxExtent(std::max(2 * hand.height + max_diameter, 1.25 * hand.phi));
     slicer.setSearchMethod(tree);
+    slicer.setNumberOfThreads(static_cast<unsigned>(threads));
     std::vector<pcl_loops::LoopVolume> volumes;
     slicer.compute(volumes);
     const auto t3 = Clock::now();

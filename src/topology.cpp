@@ -1667,7 +1667,13 @@ computeShortestBasis(const LoopComplex& c,
                   nonzero = true;
                   ++count[static_cast<std::size_t>(t * gq) + w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
                 }
-              if (nonzero) {
+              if (nonzero && K == 1) {
+                // One tree: its representatives are the cocycles; no masks needed.
+                support.emplace_back(x, y);
+                ++sdeg[static_cast<std::size_t>(x)];
+                ++sdeg[static_cast<std::size_t>(y)];
+              }
+              else if (nonzero) {
                 auto& tb = tree_bits[static_cast<std::size_t>(t)];
                 tree_support[static_cast<std::size_t>(t)].push_back({x, y, tb.size()});
                 tb.insert(tb.end(), v.begin(), v.end());
@@ -1688,7 +1694,7 @@ computeShortestBasis(const LoopComplex& c,
               Word(1) << (j & 63);
         }
         std::vector<std::pair<std::pair<int, int>, std::vector<Word>>> chosen_edges;
-        for (int t = 0; t < K; ++t)
+        for (int t = 0; t < K && K > 1; ++t)
           for (const SupportEdge& se : tree_support[static_cast<std::size_t>(t)]) {
             std::vector<Word> m(Wq);
             bool any = false;
@@ -1723,7 +1729,7 @@ computeShortestBasis(const LoopComplex& c,
         // sb(r) = min over j in J(r) of the best such bound: if sb(r) > 2 radius, every
         // walk through r that this level needs r for is longer than 2 radius.
         std::fill(skip_bound.begin(), skip_bound.end(), 0.0);
-        J.assign(static_cast<std::size_t>(nc) * Wq, 0);
+        J.assign(K > 1 ? static_cast<std::size_t>(nc) * Wq : 0, 0);
         far_dist.clear();
         far_of_class.assign(static_cast<std::size_t>(gq), {});
         const bool corridors = K > 1 && gq <= 8;
@@ -1820,7 +1826,7 @@ computeShortestBasis(const LoopComplex& c,
               pot.at_root.clear();
               pot.group_end.clear();
               bool all_classes = true;
-              for (int j = 0; j < gq; ++j) {
+              for (int j = 0; j < gq && corridors; ++j) {
                 const bool in = (J[static_cast<std::size_t>(r) * Wq + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1;
                 all_classes &= in;
                 if (!in || far_of_class.empty())

@@ -85,9 +85,12 @@ makeScene(const Cloud::Ptr& cloud, double min_diameter = 0.0)
 }
 
 std::vector<LoopVolume>
-sliceVolumes(const Scene& s, double lambda, double radius = 0.0, double step = 0.0)
+sliceVolumes(const Scene& s, double lambda, double radius = 0.0, double step = 0.0,
+             unsigned threads = 0, double extent_limit = 0.0)
 {
   LoopSliceVolume<pcl::PointXYZ> slicer;
+  slicer.setNumberOfThreads(threads);
+  slicer.setExtentLimit(extent_limit);
   slicer.setInputCloud(s.cloud);
   slicer.setInputComplex(s.complex);
   slicer.setInputLoops(s.loops);
@@ -250,6 +253,32 @@ TEST(LoopSliceVolume, TorusSlicesAreLocalAndContainP)
   }
   // The meridian's slab cuts a band around the whole torus: the ball truncates it.
   EXPECT_GT(truncated, 0);
+}
+
+// Workers share the loop points; the volumes must not depend on how many there are.
+TEST(LoopSliceVolume, SameVolumesForEveryWorkerCount)
+{
+  auto cloud = toCloud(test::sampleTorus(kTorusR, kTorusr, 4000, 3));
+  const Scene s = makeScene(cloud);
+  ASSERT_EQ(s.loops.size(), 2u);
+  for (double step : {0.0, 0.013})
+    for (double phi : {0.0, 0.05}) {
+      const auto ref = sliceVolumes(s, 0.03, 0.08, step, 1, phi);
+      ASSERT_GT(ref.size(), 40u);
+      for (unsigned threads : {2u, 3u, 7u}) {
+        const auto v = sliceVolumes(s, 0.03, 0.08, step, threads, phi);
+        ASSERT_EQ(v.size(), ref.size()) << threads << " workers";
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          EXPECT_EQ(v[i].loop, ref[i].loop);
+          EXPECT_EQ(v[i].arc_length, ref[i].arc_length);
+          EXPECT_EQ(v[i].slice_indices, ref[i].slice_indices) << "volume " << i;
+          EXPECT_EQ(v[i].center, ref[i].center);
+          EXPECT_EQ(v[i].extent, ref[i].extent);
+          EXPECT_EQ(v[i].hull_skipped, ref[i].hull_skipped);
+          EXPECT_EQ(v[i].truncated, ref[i].truncated);
+        }
+      }
+    }
 }
 
 TEST(LoopSliceVolume, ArcLengthStepInterpolates)

@@ -250,6 +250,18 @@ public:
   /** \brief The search radius compute() uses with the current parameters and loops. */
   double
   getSearchRadius() const;
+  /** \brief Worker threads over the loop points (0 = one per hardware thread, the
+   *  default; 1 = the calling thread). The volumes are the same, in the same order. */
+  inline void
+  setNumberOfThreads(unsigned int threads)
+  {
+    threads_ = threads;
+  }
+  inline unsigned int
+  getNumberOfThreads() const
+  {
+    return threads_;
+  }
   /** \brief A search method for the radius queries (default: a pcl::search::KdTree
    *  built once per compute() over the input cloud and indices). */
   inline void
@@ -300,6 +312,7 @@ protected:
   double slice_width_ = 0.0;     ///< lambda, metres
   double loop_point_step_ = 0.0; ///< metres, 0 = every vertex
   int tangent_window_ = 2;       ///< k
+  unsigned int threads_ = 0;     ///< workers (0: hardware threads)
   double max_extent_ = 0.0;      ///< search radius, metres, 0 = auto
   double extent_limit_ = 0.0;    ///< skip hulls known to be wider, metres, 0 = never
   SearchPtr search_;

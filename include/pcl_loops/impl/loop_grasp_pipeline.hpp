@@ -110,6 +110,7 @@ pcl_loops::LoopGraspPipeline<PointT>::compute(LoopGraspResult& result)
     slicer.setExtentLimit(hand.phi);
     slicer.setLoopPointStep(loop_point_step_);
     slicer.setTangentWindow(tangent_window_);
+    slicer.setNumberOfThreads(threads_);
     slicer.setMaxExtent(hg.search_radius);
     if (tree)
       slicer.setSearchMethod(tree);

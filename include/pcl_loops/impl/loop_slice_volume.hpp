@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <thread>
 #include <vector>
 
 namespace pcl_loops {
@@ -118,7 +120,9 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
   // The search structure is only needed to seed interpolated loop points whose edge
   // ends both lie outside the slab: built on first use.
   SearchPtr search;
+  std::mutex search_mutex; // the tree is built on first use, by whichever worker needs it
   auto searcher = [&]() {
+    std::lock_guard<std::mutex> lock(search_mutex);
     if (!search) {
       search = search_;
       if (!search)
@@ -150,38 +154,34 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
   const double radius = getSearchRadius();
   const double half = slice_width_ / 2;
 
-  // Per-vertex stamps (touch only what a query visits, never reset the whole arrays).
-  std::vector<int> slab_stamp(static_cast<std::size_t>(nv), -1);
-  std::vector<int> comp_stamp(static_cast<std::size_t>(nv), -1);
-  std::vector<int> escape_stamp(static_cast<std::size_t>(nv), -1);
-  int stamp = 0;
-
-  pcl::Indices nn_indices;
-  std::vector<float> nn_sqr;
-  std::vector<int> queue, escapes;
-  std::vector<Eigen::Vector3d> comp_positions;
-
+  // Every loop's sample points first (cheap), then one task per point.
+  struct Task
+  {
+    int loop;
+    int k; // tangent half-window
+    detail::LoopSample smp;
+  };
+  std::vector<Task> tasks;
   for (std::size_t li = 0; li < loops_.size(); ++li) {
     const Loop& loop = loops_[li];
     const int n = static_cast<int>(loop.vertices.size());
     auto pos = [&](int i) {
       return detail::vertexPosition(cx, loop.vertices[static_cast<std::size_t>(((i % n) + n) % n)]);
     };
-    // Sample the loop points.
-    std::vector<detail::LoopSample> samples;
     std::vector<double> cum(static_cast<std::size_t>(n) + 1, 0.0);
     for (int i = 0; i < n; ++i)
       cum[static_cast<std::size_t>(i) + 1] =
           cum[static_cast<std::size_t>(i)] + (pos(i + 1) - pos(i)).norm();
+    const int k = std::max(1, std::min(tangent_window_, (n - 1) / 2));
     if (loop_point_step_ <= 0) {
       for (int i = 0; i < n; ++i)
-        samples.push_back({i, 0.0, i, cum[static_cast<std::size_t>(i)]});
+        tasks.push_back({static_cast<int>(li), k, {i, 0.0, i, cum[static_cast<std::size_t>(i)]}});
     }
     else {
       const double total = cum.back();
       int e = 0;
-      for (long k = 0;; ++k) {
-        const double s = static_cast<double>(k) * loop_point_step_;
+      for (long q = 0;; ++q) {
+        const double s = static_cast<double>(q) * loop_point_step_;
         if (s >= total)
           break;
         while (e + 1 < n && cum[static_cast<std::size_t>(e) + 1] <= s)
@@ -190,152 +190,206 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
         double t = len > 0 ? (s - cum[static_cast<std::size_t>(e)]) / len : 0.0;
         if (t <= 1e-12 * std::max(1.0, len))
           t = 0.0;
-        samples.push_back({e, t, t == 0.0 ? e : -1, s});
+        tasks.push_back({static_cast<int>(li), k, {e, t, t == 0.0 ? e : -1, s}});
       }
     }
-    const int k = std::max(1, std::min(tangent_window_, (n - 1) / 2));
+  }
 
-    for (const detail::LoopSample& smp : samples) {
-      LoopVolume vol;
-      vol.loop = static_cast<int>(li);
-      vol.loop_vertex = smp.vertex;
-      vol.arc_length = smp.arc;
-      vol.search_radius = radius;
-      vol.point = smp.vertex >= 0 ? pos(smp.edge)
-                                  : Eigen::Vector3d((1 - smp.t) * pos(smp.edge) +
-                                                    smp.t * pos(smp.edge + 1));
-      // Tangent: chord from k before to k after (centred on the vertex, or the edge).
-      Eigen::Vector3d T = smp.vertex >= 0 ? Eigen::Vector3d(pos(smp.edge + k) - pos(smp.edge - k))
-                                          : Eigen::Vector3d(pos(smp.edge + k) - pos(smp.edge + 1 - k));
-      if (!(T.norm() > 0))
-        T = pos(smp.edge + 1) - pos(smp.edge);
-      vol.tangent = T.normalized();
-      const Eigen::Vector3d& P = vol.point;
-      const Eigen::Vector3d& TP = vol.tangent;
+  // Per-worker scratch: per-vertex stamps (touch only what a query visits, never reset
+  // the whole arrays) and buffers.
+  struct Scratch
+  {
+    std::vector<int> slab_stamp, comp_stamp, escape_stamp;
+    int stamp = 0;
+    pcl::Indices nn_indices;
+    std::vector<float> nn_sqr;
+    std::vector<int> queue, escapes;
+    std::vector<Eigen::Vector3d> comp_positions;
+  };
+  std::vector<LoopVolume> results(tasks.size());
+  std::vector<char> made(tasks.size(), 0);
 
-      // G_P is grown from P over K_d edges, keeping the vertices within lambda/2 of the
-      // plane and within the search radius of P: only the component itself is touched.
-      // A slab vertex beyond the radius that the component reaches is an escape (the
-      // volume is then truncated).
-      ++stamp;
-      auto in_slab = [&](int v) {
-        return std::abs((detail::vertexPosition(cx, v) - P).dot(TP)) <= half;
-      };
-      auto in_ball = [&](int v) { return (detail::vertexPosition(cx, v) - P).norm() <= radius; };
-      // Seed: P's vertex, or for an interpolated P the nearer end of its edge in the slab,
-      // else (both ends outside the slab) the slab point nearest to P in the ball.
-      int seed = -1;
-      if (smp.vertex >= 0)
-        seed = loop.vertices[static_cast<std::size_t>(smp.vertex)];
-      else {
-        const int a0 = loop.vertices[static_cast<std::size_t>(smp.edge)];
-        const int a1 = loop.vertices[static_cast<std::size_t>((smp.edge + 1) % n)];
-        for (int c : smp.t <= 0.5 ? std::array<int, 2>{a0, a1} : std::array<int, 2>{a1, a0})
-          if (seed < 0 && in_slab(c) && in_ball(c))
-            seed = c;
-        if (seed < 0) {
-          PointT q;
-          q.x = static_cast<float>(P.x());
-          q.y = static_cast<float>(P.y());
-          q.z = static_cast<float>(P.z());
-          nn_indices.clear();
-          nn_sqr.clear();
-          searcher()->radiusSearch(q, radius, nn_indices, nn_sqr);
-          double best = std::numeric_limits<double>::infinity();
-          for (const auto idx : nn_indices) {
-            if (idx < 0 || static_cast<std::size_t>(idx) >= cx.point_to_vertex.size())
-              continue;
-            const int v = cx.point_to_vertex[static_cast<std::size_t>(idx)];
-            if (v < 0 || v >= nv || !in_slab(v))
-              continue;
-            const double d2 = (detail::vertexPosition(cx, v) - P).squaredNorm();
-            if (d2 < best) {
-              best = d2;
-              seed = v;
-            }
-          }
-        }
-      }
+  auto run_task = [&](const Task& task, Scratch& sc, LoopVolume& vol) -> bool {
+    const Loop& loop = loops_[static_cast<std::size_t>(task.loop)];
+    const int n = static_cast<int>(loop.vertices.size());
+    auto pos = [&](int i) {
+      return detail::vertexPosition(cx, loop.vertices[static_cast<std::size_t>(((i % n) + n) % n)]);
+    };
+    const detail::LoopSample& smp = task.smp;
+    const int k = task.k;
+    std::vector<int>& slab_stamp = sc.slab_stamp;
+    std::vector<int>& comp_stamp = sc.comp_stamp;
+    std::vector<int>& escape_stamp = sc.escape_stamp;
+    int& stamp = sc.stamp;
+    pcl::Indices& nn_indices = sc.nn_indices;
+    std::vector<float>& nn_sqr = sc.nn_sqr;
+    std::vector<int>& queue = sc.queue;
+    std::vector<int>& escapes = sc.escapes;
+    std::vector<Eigen::Vector3d>& comp_positions = sc.comp_positions;
+    vol.loop = task.loop;
+    vol.loop_vertex = smp.vertex;
+    vol.arc_length = smp.arc;
+    vol.search_radius = radius;
+    vol.point = smp.vertex >= 0 ? pos(smp.edge)
+                                : Eigen::Vector3d((1 - smp.t) * pos(smp.edge) +
+                                                  smp.t * pos(smp.edge + 1));
+    // Tangent: chord from k before to k after (centred on the vertex, or the edge).
+    Eigen::Vector3d T = smp.vertex >= 0 ? Eigen::Vector3d(pos(smp.edge + k) - pos(smp.edge - k))
+                                        : Eigen::Vector3d(pos(smp.edge + k) - pos(smp.edge + 1 - k));
+    if (!(T.norm() > 0))
+      T = pos(smp.edge + 1) - pos(smp.edge);
+    vol.tangent = T.normalized();
+    const Eigen::Vector3d& P = vol.point;
+    const Eigen::Vector3d& TP = vol.tangent;
+
+    // G_P is grown from P over K_d edges, keeping the vertices within lambda/2 of the
+    // plane and within the search radius of P: only the component itself is touched.
+    // A slab vertex beyond the radius that the component reaches is an escape (the
+    // volume is then truncated).
+    ++stamp;
+    auto in_slab = [&](int v) {
+      return std::abs((detail::vertexPosition(cx, v) - P).dot(TP)) <= half;
+    };
+    auto in_ball = [&](int v) { return (detail::vertexPosition(cx, v) - P).norm() <= radius; };
+    // Seed: P's vertex, or for an interpolated P the nearer end of its edge in the slab,
+    // else (both ends outside the slab) the slab point nearest to P in the ball.
+    int seed = -1;
+    if (smp.vertex >= 0)
+      seed = loop.vertices[static_cast<std::size_t>(smp.vertex)];
+    else {
+      const int a0 = loop.vertices[static_cast<std::size_t>(smp.edge)];
+      const int a1 = loop.vertices[static_cast<std::size_t>((smp.edge + 1) % n)];
+      for (int c : smp.t <= 0.5 ? std::array<int, 2>{a0, a1} : std::array<int, 2>{a1, a0})
+        if (seed < 0 && in_slab(c) && in_ball(c))
+          seed = c;
       if (seed < 0) {
-        ++num_skipped_;
-        continue;
-      }
-      queue.clear();
-      escapes.clear();
-      comp_positions.clear();
-      queue.push_back(seed);
-      comp_stamp[static_cast<std::size_t>(seed)] = stamp;
-      for (std::size_t head = 0; head < queue.size(); ++head) {
-        const int v = queue[head];
-        comp_positions.push_back(detail::vertexPosition(cx, v));
-        const int b = cx.adjacency_offsets[static_cast<std::size_t>(v)];
-        const int e = cx.adjacency_offsets[static_cast<std::size_t>(v) + 1];
-        for (int j = b; j < e; ++j) {
-          const int w = cx.otherEnd(cx.adjacency_edges[static_cast<std::size_t>(j)], v);
-          const std::size_t ws = static_cast<std::size_t>(w);
-          if (comp_stamp[ws] == stamp || escape_stamp[ws] == stamp || slab_stamp[ws] == stamp)
+        PointT q;
+        q.x = static_cast<float>(P.x());
+        q.y = static_cast<float>(P.y());
+        q.z = static_cast<float>(P.z());
+        nn_indices.clear();
+        nn_sqr.clear();
+        searcher()->radiusSearch(q, radius, nn_indices, nn_sqr);
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto idx : nn_indices) {
+          if (idx < 0 || static_cast<std::size_t>(idx) >= cx.point_to_vertex.size())
             continue;
-          if (!in_slab(w)) {
-            slab_stamp[ws] = stamp; // seen, outside the slab
+          const int v = cx.point_to_vertex[static_cast<std::size_t>(idx)];
+          if (v < 0 || v >= nv || !in_slab(v))
             continue;
+          const double d2 = (detail::vertexPosition(cx, v) - P).squaredNorm();
+          if (d2 < best) {
+            best = d2;
+            seed = v;
           }
-          if (!in_ball(w)) {
-            escape_stamp[ws] = stamp; // in the slab, but outside the ball
-            escapes.push_back(w);
-            continue;
-          }
-          comp_stamp[ws] = stamp;
-          queue.push_back(w);
         }
       }
-      for (int v : queue) {
-        const std::size_t vs = static_cast<std::size_t>(v);
-        if (vp_off[vs + 1] > vp_off[vs])
-          vol.slice_indices.insert(vol.slice_indices.end(), vp_idx.begin() + vp_off[vs],
-                                   vp_idx.begin() + vp_off[vs + 1]);
-        else if (cx.point_to_vertex.empty())
-          vol.slice_indices.push_back(cx.vertex_to_point.empty()
-                                          ? v
-                                          : cx.vertex_to_point[vs]);
-      }
-      std::sort(vol.slice_indices.begin(), vol.slice_indices.end());
-
-      if (extent_limit_ > 0 && std::isfinite(extent_limit_)) {
-        // The hull's diameter is at least the distance from the seed to any point.
-        const Eigen::Vector3d ps = detail::vertexPosition(cx, seed);
-        double lb = 0;
-        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-        for (const Eigen::Vector3d& x : comp_positions) {
-          lb = std::max(lb, (x - ps).norm());
-          mean += x;
-        }
-        if (lb > extent_limit_) {
-          vol.hull_skipped = true;
-          vol.hull_dimension = -1;
-          vol.center = mean / static_cast<double>(comp_positions.size());
-          vol.extent = lb;
-          vol.truncated = !escapes.empty();
-          vol.extent_lower_bound = lb;
-          volumes.push_back(std::move(vol));
+    }
+    if (seed < 0)
+      return false; // counted as skipped
+    queue.clear();
+    escapes.clear();
+    comp_positions.clear();
+    queue.push_back(seed);
+    comp_stamp[static_cast<std::size_t>(seed)] = stamp;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int v = queue[head];
+      comp_positions.push_back(detail::vertexPosition(cx, v));
+      const int b = cx.adjacency_offsets[static_cast<std::size_t>(v)];
+      const int e = cx.adjacency_offsets[static_cast<std::size_t>(v) + 1];
+      for (int j = b; j < e; ++j) {
+        const int w = cx.otherEnd(cx.adjacency_edges[static_cast<std::size_t>(j)], v);
+        const std::size_t ws = static_cast<std::size_t>(w);
+        if (comp_stamp[ws] == stamp || escape_stamp[ws] == stamp || slab_stamp[ws] == stamp)
+          continue;
+        if (!in_slab(w)) {
+          slab_stamp[ws] = stamp; // seen, outside the slab
           continue;
         }
+        if (!in_ball(w)) {
+          escape_stamp[ws] = stamp; // in the slab, but outside the ball
+          escapes.push_back(w);
+          continue;
+        }
+        comp_stamp[ws] = stamp;
+        queue.push_back(w);
       }
-      HullGeometry hull = computeHullGeometry(comp_positions);
-      vol.hull_vertices = std::move(hull.vertices);
-      vol.hull_faces = std::move(hull.faces);
-      vol.hull_dimension = hull.dimension;
-      vol.center = hull.center;
-      vol.extent = hull.extent;
-      vol.volume = hull.volume;
-      vol.truncated = !escapes.empty();
-      vol.extent_lower_bound = vol.extent;
-      for (int w : escapes) {
-        const Eigen::Vector3d pw = detail::vertexPosition(cx, w);
-        for (const Eigen::Vector3d& h : vol.hull_vertices)
-          vol.extent_lower_bound = std::max(vol.extent_lower_bound, (pw - h).norm());
-      }
-      volumes.push_back(std::move(vol));
     }
+    for (int v : queue) {
+      const std::size_t vs = static_cast<std::size_t>(v);
+      if (vp_off[vs + 1] > vp_off[vs])
+        vol.slice_indices.insert(vol.slice_indices.end(), vp_idx.begin() + vp_off[vs],
+                                 vp_idx.begin() + vp_off[vs + 1]);
+      else if (cx.point_to_vertex.empty())
+        vol.slice_indices.push_back(cx.vertex_to_point.empty()
+                                        ? v
+                                        : cx.vertex_to_point[vs]);
+    }
+    std::sort(vol.slice_indices.begin(), vol.slice_indices.end());
+
+    if (extent_limit_ > 0 && std::isfinite(extent_limit_)) {
+      // The hull's diameter is at least the distance from the seed to any point.
+      const Eigen::Vector3d ps = detail::vertexPosition(cx, seed);
+      double lb = 0;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& x : comp_positions) {
+        lb = std::max(lb, (x - ps).norm());
+        mean += x;
+      }
+      if (lb > extent_limit_) {
+        vol.hull_skipped = true;
+        vol.hull_dimension = -1;
+        vol.center = mean / static_cast<double>(comp_positions.size());
+        vol.extent = lb;
+        vol.truncated = !escapes.empty();
+        vol.extent_lower_bound = lb;
+        return true;
+      }
+    }
+    HullGeometry hull = computeHullGeometry(comp_positions);
+    vol.hull_vertices = std::move(hull.vertices);
+    vol.hull_faces = std::move(hull.faces);
+    vol.hull_dimension = hull.dimension;
+    vol.center = hull.center;
+    vol.extent = hull.extent;
+    vol.volume = hull.volume;
+    vol.truncated = !escapes.empty();
+    vol.extent_lower_bound = vol.extent;
+    for (int w : escapes) {
+      const Eigen::Vector3d pw = detail::vertexPosition(cx, w);
+      for (const Eigen::Vector3d& h : vol.hull_vertices)
+        vol.extent_lower_bound = std::max(vol.extent_lower_bound, (pw - h).norm());
+    }
+    return true;
+  };
+
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t workers = std::max<std::size_t>(1,
+      std::min<std::size_t>({threads_ > 0 ? threads_ : hw, 16, tasks.size() / 4 + 1}));
+  auto run_range = [&](std::size_t w) {
+    Scratch sc;
+    sc.slab_stamp.assign(static_cast<std::size_t>(nv), -1);
+    sc.comp_stamp.assign(static_cast<std::size_t>(nv), -1);
+    sc.escape_stamp.assign(static_cast<std::size_t>(nv), -1);
+    for (std::size_t i = w; i < tasks.size(); i += workers) // interleaved: neighbours cost alike
+      made[i] = run_task(tasks[i], sc, results[i]) ? 1 : 0;
+  };
+  if (workers == 1)
+    run_range(0);
+  else {
+    // Independent points (the search tree is only read); results keep the task order.
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < workers; ++w)
+      pool.emplace_back(run_range, w);
+    run_range(0);
+    for (auto& t : pool)
+      t.join();
+  }
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    if (made[i])
+      volumes.push_back(std::move(results[i]));
+    else
+      ++num_skipped_;
   }
   deinitCompute();
   return true;
