@@ -30,6 +30,8 @@ using Word = std::uint64_t;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /** Roots per block of a certification level (see computeShortestBasis). */
 constexpr std::size_t kRootBlock = 64;
+/** Shortest-path trees whose cocycle representatives the levels choose from. */
+constexpr int kTrees = 6;
 
 double
 msSince(std::chrono::steady_clock::time_point t0)
@@ -1587,7 +1589,7 @@ computeShortestBasis(const LoopComplex& c,
           next_tree_root = far;
         }
       };
-      addTrees(Wq <= 4 ? 3 : 1);
+      addTrees(Wq <= 4 ? kTrees : 1);
       int K = static_cast<int>(P.size());
       basis = greedyBasis(pool, Wq, gq);
       double L = basis.back().first.weight;
@@ -1631,8 +1633,8 @@ computeShortestBasis(const LoopComplex& c,
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
           std::fill(hl.begin(), hl.end(), 0.0);
-        if (Wq <= 4 && K < 3) {
-          addTrees(3);
+        if (Wq <= 4 && K < kTrees) {
+          addTrees(kTrees);
           K = static_cast<int>(P.size());
           basis = greedyBasis(pool, Wq, gq);
           L = basis.back().first.weight;
