@@ -1082,6 +1082,27 @@ traceCandidate(const LoopComplex& c, const Component& comp, TreeSearch& ts, cons
   loop.edges.push_back(comp.edge_global[static_cast<std::size_t>(cand.edge)]);
   for (std::size_t i = 0; i < ev.size(); ++i)
     loop.edges.push_back(comp.edge_global[static_cast<std::size_t>(ev[i])]);
+  // Canonical form, independent of the root the search found the loop from: start at
+  // the smallest vertex id, continue towards the smaller of its two neighbours.
+  const std::size_t n = loop.vertices.size();
+  if (n >= 3) {
+    const std::size_t s0 = static_cast<std::size_t>(
+        std::min_element(loop.vertices.begin(), loop.vertices.end()) - loop.vertices.begin());
+    const bool forward = loop.vertices[(s0 + 1) % n] < loop.vertices[(s0 + n - 1) % n];
+    std::vector<int> vs(n), es(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (forward) {
+        vs[i] = loop.vertices[(s0 + i) % n];
+        es[i] = loop.edges[(s0 + i) % n]; // joins vertices s0+i and s0+i+1
+      }
+      else {
+        vs[i] = loop.vertices[(s0 + n - i) % n];
+        es[i] = loop.edges[(s0 + n - i - 1) % n]; // joins s0-i and s0-i-1
+      }
+    }
+    loop.vertices.swap(vs);
+    loop.edges.swap(es);
+  }
   for (int e : loop.edges)
     loop.length += c.edges[static_cast<std::size_t>(e)].length;
   return loop;

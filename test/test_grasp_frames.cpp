@@ -15,6 +15,7 @@
 #include "shapes.h"
 
 #include <gtest/gtest.h>
+#include <iomanip>
 
 #include <algorithm>
 #include <cmath>

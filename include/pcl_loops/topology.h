@@ -61,7 +61,8 @@ computeAnnotation(const LoopComplex& complex, Annotation& out);
 /** \brief A loop of a shortest H1 basis: a closed cycle of complex edges. */
 struct ShortLoop
 {
-  /** \brief Complex vertex ids in cycle order (the first is not repeated at the end). */
+  /** \brief Complex vertex ids in cycle order (the first is not repeated at the end),
+   *  canonical: starting at the smallest id, towards the smaller of its neighbours. */
   std::vector<int> vertices;
   /** \brief Complex edge ids: edges[i] joins vertices[i] and vertices[(i+1) % n]. */
   std::vector<int> edges;
