@@ -1910,12 +1910,13 @@ computeShortestBasis(const LoopComplex& c,
         while (next < basis.size() && basis[next].first.weight <= certified_length)
           ++next;
         const double w_next = next < basis.size() ? basis[next].first.weight : L;
-        // With many classes left, at least doubling keeps the levels few; with a few
-        // left, exactly w_next / 2 (which certifies that loop at least): a level's cost
-        // grows with its radius, and its far-cut bounds and corridors tighten as the
-        // radius approaches the loops' half lengths.
+        // With many classes left, at least doubling keeps the levels few. With a few
+        // left, w_next / 2 (which certifies that loop at least) but at most 4 rho: w_next
+        // may be a poor upper bound (a long candidate of a class whose shortest loop is
+        // small), and a level's cost grows with its radius, while a small-radius level
+        // is cheap (the far-cut bound skips the roots of the long classes).
         const bool few_left = gq - static_cast<int>(next) <= 16;
-        rho = std::min(L / 2, few_left ? w_next / 2 : std::max(w_next / 2, 2.0 * rho));
+        rho = std::min(L / 2, few_left ? std::min(w_next / 2, 4.0 * rho) : std::max(w_next / 2, 2.0 * rho));
         if (next == 0)
           continue;
         for (std::size_t i = 0; i < next; ++i)
