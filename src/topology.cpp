@@ -1205,6 +1205,15 @@ public:
   std::size_t
   run(int root, double radius, SparsePool& pool, std::size_t* candidates)
   {
+    return run(root, radius, &pool, candidates);
+  }
+
+  /** Without a pool: the tree and its classes only (classOf). Stops and returns
+   *  SIZE_MAX when the class lists outgrow \a max_arena ids. */
+  std::size_t
+  run(int root, double radius, SparsePool* pool, std::size_t* candidates,
+      std::size_t max_arena = std::numeric_limits<std::size_t>::max())
+  {
     for (int v : touched_) {
       const std::size_t vs = static_cast<std::size_t>(v);
       dist_[vs] = kInf;
@@ -1242,6 +1251,8 @@ public:
         tmp_.clear();
       off_.emplace_back(static_cast<int>(arena_.size()), static_cast<int>(tmp_.size()));
       arena_.insert(arena_.end(), tmp_.begin(), tmp_.end());
+      if (arena_.size() > max_arena)
+        return std::numeric_limits<std::size_t>::max();
       ++settled;
       const double dv = dist_[vs];
       const auto pv = off_.back();
@@ -1250,7 +1261,7 @@ public:
         const std::size_t ws = static_cast<std::size_t>(w);
         const int e = c_.arcs[static_cast<std::size_t>(i)].edge;
         if (slot_[ws] >= 0) {
-          if (e == parent_edge_[vs])
+          if (e == parent_edge_[vs] || !pool)
             continue;
           const auto pw = off_[static_cast<std::size_t>(slot_[ws])];
           xorSorted(arena_.data() + pv.first, static_cast<std::size_t>(pv.second),
@@ -1267,7 +1278,7 @@ public:
             cand.u = w;
             cand.v = v;
             cand.edge = e;
-            pool.offer(key_.data(), key_.size(), cand);
+            pool->offer(key_.data(), key_.size(), cand);
             if (candidates)
               ++*candidates;
           }
@@ -1285,6 +1296,17 @@ public:
       }
     }
     return settled;
+  }
+
+  /** Class list of a settled vertex (nullptr, 0 when not settled). */
+  std::pair<const int*, std::size_t>
+  classOf(int v) const
+  {
+    const int s = slot_[static_cast<std::size_t>(v)];
+    if (s < 0)
+      return {nullptr, 0};
+    const auto o = off_[static_cast<std::size_t>(s)];
+    return {arena_.data() + o.first, static_cast<std::size_t>(o.second)};
   }
 
 private:
@@ -1468,12 +1490,54 @@ computeShortestBasis(const LoopComplex& c,
       // Every root with the same radius: independent runs, split over the workers and
       // merged in root order (a class keeps its first lightest candidate, as in one run).
       const int nthreads = parallel ? workers : 1;
+      // Roots: one end of every support edge of the cocycle representatives
+      // a'(e) = P(u) + P(v) + a(e) of one full tree's classes (sparse lists), as in the
+      // dense levels below; every root when those lists grow too long.
+      std::vector<int> sroots;
+      {
+        SparseTreeSearch full(comp);
+        const std::size_t cap = 48 * static_cast<std::size_t>(nc);
+        const std::size_t got = full.run(0, kInf, nullptr, nullptr, cap);
+        if (got == static_cast<std::size_t>(nc)) {
+          std::vector<std::pair<int, int>> sup;
+          std::vector<int> deg(static_cast<std::size_t>(nc), 0), t1, t2;
+          std::vector<char> mark(static_cast<std::size_t>(nc), 0);
+          for (int x = 0; x < nc; ++x)
+            for (int i = comp.offsets[static_cast<std::size_t>(x)];
+                 i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
+              const int y = comp.arcs[static_cast<std::size_t>(i)].to;
+              if (y < x)
+                continue;
+              const int e = comp.arcs[static_cast<std::size_t>(i)].edge;
+              const auto px = full.classOf(x), py = full.classOf(y);
+              xorSorted(px.first, px.second, py.first, py.second, t1);
+              xorSorted(t1.data(), t1.size(), comp.ann_ids.data() + comp.ann_offsets[static_cast<std::size_t>(e)],
+                        static_cast<std::size_t>(comp.ann_offsets[static_cast<std::size_t>(e) + 1] -
+                                                 comp.ann_offsets[static_cast<std::size_t>(e)]),
+                        t2);
+              if (!t2.empty()) {
+                sup.emplace_back(x, y);
+                ++deg[static_cast<std::size_t>(x)];
+                ++deg[static_cast<std::size_t>(y)];
+              }
+            }
+          sroots = vertexCover(sup, deg, mark);
+          std::sort(sroots.begin(), sroots.end());
+        }
+        else {
+          sroots.resize(static_cast<std::size_t>(nc));
+          std::iota(sroots.begin(), sroots.end(), 0);
+        }
+        if (debug)
+          std::fprintf(stderr, "  sparse level roots: %zu of %d (%s)\n", sroots.size(), nc,
+                       got == static_cast<std::size_t>(nc) ? "support cover" : "class lists too long");
+      }
       std::vector<SparsePool> spools(static_cast<std::size_t>(nthreads));
       std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
-      runSlices(nthreads, static_cast<std::size_t>(nc), [&](std::size_t t, std::size_t b, std::size_t e) {
+      runSlices(nthreads, sroots.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
         SparseTreeSearch sts(comp);
-        for (std::size_t r = b; r < e; ++r)
-          settled_t[t] += sts.run(static_cast<int>(r), rho_s, spools[t], &cand_t[t]);
+        for (std::size_t i = b; i < e; ++i)
+          settled_t[t] += sts.run(sroots[i], rho_s, spools[t], &cand_t[t]);
       });
       SparsePool spool = std::move(spools[0]);
       for (std::size_t t = 1; t < spools.size(); ++t)
@@ -1482,7 +1546,7 @@ computeShortestBasis(const LoopComplex& c,
         out.stats.settled_vertices += settled_t[t];
         out.stats.candidates += cand_t[t];
       }
-      out.stats.phase1_roots += static_cast<std::size_t>(nc);
+      out.stats.phase1_roots += sroots.size();
       struct Entry
       {
         Candidate cand;
