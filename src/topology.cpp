@@ -32,6 +32,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kRootBlock = 64;
 /** Shortest-path trees whose cocycle representatives the levels choose from. */
 constexpr int kTrees = 6;
+/** Sparse levels run at radius rho0, 2 rho0, ... up to this many rho0. */
+constexpr double kSparseLevels = 4.5;
 
 double
 msSince(std::chrono::steady_clock::time_point t0)
@@ -1482,10 +1484,11 @@ computeShortestBasis(const LoopComplex& c,
     std::vector<Candidate> pre_accepted;
     bool sparse_done = false;
     double sparse_certified = 0; // the sparse levels certified every loop up to this
-    // At most two all-roots sparse levels (rho0, 2 rho0): past that, balls get large and
-    // the support-restricted dense levels below are cheaper.
+    // At most three sparse levels (rho0, 2 rho0, 4 rho0), while the classes are wide:
+    // past that, balls get large and the dense levels below (with far-cut bounds and
+    // corridors once the classes fit four words) are cheaper.
     for (double rho_s = phase1_radius;
-         options.pruning && W > options.dense_words_max && !sparse_done && rho_s <= 2.5 * phase1_radius;
+         options.pruning && W > options.dense_words_max && !sparse_done && rho_s <= kSparseLevels * phase1_radius;
          rho_s *= 2) {
       // Every root with the same radius: independent runs, split over the workers and
       // merged in root order (a class keeps its first lightest candidate, as in one run).
