@@ -1655,26 +1655,51 @@ computeShortestBasis(const LoopComplex& c,
       std::size_t Wq = W; // words of the current class space (H1 modulo certified)
       int gq = g;
       std::vector<std::vector<Word>> P;
-      std::vector<double> mind(static_cast<std::size_t>(nc), kInf);
-      int next_tree_root = 0;
-      // Up to three trees while the classes are narrow (their P_t cost Wq words per
+      // Up to kTrees trees while the classes are narrow (their P_t cost Wq words per
       // vertex each): the first now, the others as soon as Wq <= 4 (after a level's
-      // projection, in the quotient coordinates of that moment).
+      // projection, in the quotient coordinates of that moment). Roots: local vertex 0,
+      // then farthest-point order in the graph metric (plain trees, cheap); the trees
+      // with classes then run on the workers.
+      std::vector<double> mind(static_cast<std::size_t>(nc), kInf);
+      std::vector<int> tree_roots;
+      int next_root = 0;
       auto addTrees = [&](int upto) {
-        while (static_cast<int>(P.size()) < upto && next_tree_root >= 0) {
-          out.stats.settled_vertices += ts.run(next_tree_root, kInf, &pool, nullptr, &out.stats.candidates);
-          P.emplace_back(static_cast<std::size_t>(nc) * Wq);
-          int far = -1;
+        std::vector<int> fresh;
+        while (static_cast<int>(tree_roots.size()) < upto && next_root >= 0) {
+          tree_roots.push_back(next_root);
+          fresh.push_back(next_root);
+          ts.run(next_root, kInf, nullptr, nullptr, nullptr);
+          next_root = -1;
           double fd = 0;
           for (int x = 0; x < nc; ++x) {
-            std::memcpy(&P.back()[static_cast<std::size_t>(x) * Wq], ts.classOf(x), Wq * sizeof(Word));
             mind[static_cast<std::size_t>(x)] = std::min(mind[static_cast<std::size_t>(x)], ts.dist(x));
             if (mind[static_cast<std::size_t>(x)] > fd) {
               fd = mind[static_cast<std::size_t>(x)];
-              far = x;
+              next_root = x;
             }
           }
-          next_tree_root = far;
+        }
+        if (fresh.empty())
+          return;
+        const std::size_t base = P.size();
+        P.resize(base + fresh.size(), std::vector<Word>(static_cast<std::size_t>(nc) * Wq));
+        std::vector<CandidatePool> tpools(fresh.size(), CandidatePool(Wq));
+        std::vector<std::size_t> st(fresh.size(), 0), cn(fresh.size(), 0);
+        runSlices(parallel ? workers : 1, fresh.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
+          std::unique_ptr<TreeSearch> own;
+          if (t > 0)
+            own = std::make_unique<TreeSearch>(comp);
+          TreeSearch& tt = t == 0 ? ts : *own;
+          for (std::size_t i = b; i < e; ++i) {
+            st[i] = tt.run(fresh[i], kInf, &tpools[i], nullptr, &cn[i]);
+            for (int x = 0; x < nc; ++x)
+              std::memcpy(&P[base + i][static_cast<std::size_t>(x) * Wq], tt.classOf(x), Wq * sizeof(Word));
+          }
+        });
+        for (std::size_t i = 0; i < fresh.size(); ++i) {
+          tpools[i].forEach([&](const Word* key, const Candidate& cd) { pool.offer(key, cd); });
+          out.stats.settled_vertices += st[i];
+          out.stats.candidates += cn[i];
         }
       };
       addTrees(Wq <= 4 ? kTrees : 1);
