@@ -32,6 +32,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kRootBlock = 64;
 /** Shortest-path trees whose cocycle representatives the levels choose from. */
 constexpr int kTrees = 6;
+/** Classes up to which a level uses several trees and far-cut bounds (each class costs
+ *  kTrees - 1 distance runs per level). */
+constexpr int kFarClasses = 64;
 /** Sparse levels run at radius rho0, 2 rho0, ... up to this many rho0. */
 constexpr double kSparseLevels = 4.5;
 
@@ -1702,7 +1705,7 @@ computeShortestBasis(const LoopComplex& c,
           out.stats.candidates += cn[i];
         }
       };
-      addTrees(Wq <= 4 ? kTrees : 1);
+      addTrees(gq <= kFarClasses ? kTrees : 1);
       int K = static_cast<int>(P.size());
       basis = greedyBasis(pool, Wq, gq);
       double L = basis.back().first.weight;
@@ -1746,7 +1749,7 @@ computeShortestBasis(const LoopComplex& c,
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
           std::fill(hl.begin(), hl.end(), 0.0);
-        if (Wq <= 4 && K < kTrees) {
+        if (gq <= kFarClasses && K < kTrees) {
           addTrees(kTrees);
           K = static_cast<int>(P.size());
           basis = greedyBasis(pool, Wq, gq);
@@ -1848,7 +1851,7 @@ computeShortestBasis(const LoopComplex& c,
         far_dist.clear();
         far_of_class.assign(static_cast<std::size_t>(gq), {});
         const bool corridors = K > 1 && gq <= 8;
-        if (K > 1) {
+        if (K > 1 && gq <= kFarClasses) {
           for (int r : roots)
             chosen[static_cast<std::size_t>(r)] = 1;
           for (std::size_t k = 0; k < support.size(); ++k)
