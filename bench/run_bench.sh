@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Runs the benchmark table of bench/README.md, one configuration per process (so the
-# peak memory is its own), and appends JSON lines to bench/results/loops.jsonl.
+# Runs the benchmark tables of bench/README.md, one configuration per process (so the
+# peak memory is its own), and appends JSON lines to $OUT (bench/results/loops.jsonl).
 #   BUILD_DIR (default build), MUG (default ../shared/data/ycb/025_mug.ply),
-#   SIZES (default "4000 50000 300000"), TIMEOUT per run in seconds (default 900).
+#   SIZES (default "4000 50000 300000"), TIMEOUT per run in seconds (default 900),
+#   PIPELINE (default 1; empty: skip the whole-pipeline row per size).
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -10,7 +11,7 @@ BIN="${BUILD_DIR:-build}/bench/pcl_loops_bench"
 MUG="${MUG:-../shared/data/ycb/025_mug.ply}"
 SIZES="${SIZES:-4000 50000 300000}"
 TIMEOUT="${TIMEOUT:-900}"
-OUT="bench/results/loops.jsonl"
+OUT="${OUT:-bench/results/loops.jsonl}"
 mkdir -p bench/results
 run() {
   local line
@@ -21,6 +22,9 @@ run() {
   fi
 }
 for n in $SIZES; do
+  if [ -n "${PIPELINE-1}" ]; then
+    run --shape mug --mesh "$MUG" --points "$n" --factor 8 --hand franka_panda --min-loop-diameter 0.03
+  fi
   for shape in torus mug; do
     run --shape "$shape" --mesh "$MUG" --points "$n" --cgal-only
     for f in 2 4 8; do

@@ -4,6 +4,14 @@ import json
 import sys
 
 rows = [json.loads(l) for l in open(sys.argv[1] if len(sys.argv) > 1 else "bench/results/loops.jsonl") if l.strip()]
+# Optional second file: an earlier run, for the "earlier / now" column.
+before = {}
+if len(sys.argv) > 2:
+    for l in open(sys.argv[2]):
+        if l.strip():
+            r = json.loads(l)
+            if "status" not in r and r.get("mode") == "exact":
+                before[(r["shape"], r["points"], r.get("factor", 0))] = r
 # Last measurement wins for a configuration.
 cfg = {}
 for r in rows:
@@ -15,8 +23,8 @@ timeouts = [r for r in rows if "status" in r]
 def f(x, nd=0):
     return f"{x:,.{nd}f}"
 
-print("| shape | points | d / spacing | components | rank H1 | CGAL triangulation ms | K_d extraction ms | loop stage ms (exact) | loops / Delaunay stage | exact vs plain | approximate ms | approximate length excess | peak B/point above input (exact) |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| shape | points | d / spacing | components | rank H1 | CGAL triangulation ms | K_d extraction ms | loop stage ms (exact, 2 threads) | loop stage CPU ms | loops / Delaunay stage | earlier / now | exact vs plain | approximate ms | approximate length excess | peak B/point above input (exact) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for (shape, n, fac, mode), r in sorted(cfg.items()):
     if mode != "exact":
         continue
@@ -30,8 +38,12 @@ for (shape, n, fac, mode), r in sorted(cfg.items()):
         ex = f"{excess:+.1f} %"
     else:
         ap = ex = ""
+    b = before.get((shape, n, fac))
+    if b is not None and abs(b["basis_length"] - r["basis_length"]) > 1e-9 * max(1.0, r["basis_length"]):
+        raise SystemExit(f"basis length changed for {shape} {n} {fac}: {b['basis_length']} -> {r['basis_length']}")
+    speedup = f"{b['loop_stage_ms'] / max(r['loop_stage_ms'], 1e-9):.1f} x" if b else ""
     print(f"| {shape} | {n:,} | {fac:g} | {r['components']:,} | {r['rank']:,} | {f(r['triangulation_ms'], 1)} | "
-          f"{f(r['extraction_ms'], 1)} | {f(r['loop_stage_ms'], 1)} | {ratio:.2f} | {vs_plain} | {ap} | {ex} | "
+          f"{f(r['extraction_ms'], 1)} | {f(r['loop_stage_ms'], 1)} | {f(r.get('loop_stage_cpu_ms', 0), 1)} | {ratio:.2f} | {speedup} | {vs_plain} | {ap} | {ex} | "
           f"{f(r['peak_above_input_bytes_per_point'])} |")
 print()
 print("CGAL's triangulation alone (the same insertion, nothing else):")
@@ -41,6 +53,14 @@ print("|---|---|---|---|---|---|")
 for (shape, n, fac, mode), r in sorted(cfg.items()):
     if mode == "cgal_only":
         print(f"| {shape} | {n:,} | {r['cells']:,} | {r['cells'] / n:.1f} | {f(r['triangulation_ms'], 1)} | {f(r['peak_above_input_bytes_per_point'])} |")
+pipe = [r for k, r in sorted(cfg.items()) if k[3] == "pipeline"]
+if pipe:
+    print()
+    print("| mug, d = 8 x spacing, Franka Panda, min loop diameter 0.03 m | Delaunay stage ms | loops ms | volumes ms | frames ms | pipeline / Delaunay |")
+    print("|---|---|---|---|---|---|")
+    for r in pipe:
+        print(f"| {r['points']:,} points ({r['volumes']} loop points, {r['grasps']} grasps) | {f(r['delaunay_stage_ms'], 1)} | "
+              f"{f(r['loop_stage_ms'], 1)} | {f(r['volumes_ms'], 1)} | {f(r['frames_ms'], 1)} | {r['pipeline_over_delaunay']:.2f} |")
 if timeouts:
     print()
     print("Runs that did not finish within the time limit:")

@@ -1666,21 +1666,31 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<double> mind(static_cast<std::size_t>(nc), kInf);
       std::vector<int> tree_roots;
       int next_root = 0;
+      std::size_t folded = 0; // roots whose plain trees are in mind
       auto addTrees = [&](int upto) {
         std::vector<int> fresh;
-        while (static_cast<int>(tree_roots.size()) < upto && next_root >= 0) {
+        while (static_cast<int>(tree_roots.size()) < upto) {
+          if (!tree_roots.empty()) {
+            // The farthest vertex from the roots so far (their plain trees folded in
+            // only now, when another root is wanted).
+            for (std::size_t i = folded; i < tree_roots.size(); ++i) {
+              ts.run(tree_roots[i], kInf, nullptr, nullptr, nullptr);
+              for (int x = 0; x < nc; ++x)
+                mind[static_cast<std::size_t>(x)] = std::min(mind[static_cast<std::size_t>(x)], ts.dist(x));
+            }
+            folded = tree_roots.size();
+            next_root = -1;
+            double fd = 0;
+            for (int x = 0; x < nc; ++x)
+              if (mind[static_cast<std::size_t>(x)] > fd) {
+                fd = mind[static_cast<std::size_t>(x)];
+                next_root = x;
+              }
+            if (next_root < 0)
+              break;
+          }
           tree_roots.push_back(next_root);
           fresh.push_back(next_root);
-          ts.run(next_root, kInf, nullptr, nullptr, nullptr);
-          next_root = -1;
-          double fd = 0;
-          for (int x = 0; x < nc; ++x) {
-            mind[static_cast<std::size_t>(x)] = std::min(mind[static_cast<std::size_t>(x)], ts.dist(x));
-            if (mind[static_cast<std::size_t>(x)] > fd) {
-              fd = mind[static_cast<std::size_t>(x)];
-              next_root = x;
-            }
-          }
         }
         if (fresh.empty())
           return;
@@ -1705,7 +1715,10 @@ computeShortestBasis(const LoopComplex& c,
           out.stats.candidates += cn[i];
         }
       };
-      addTrees(gq <= kFarClasses ? kTrees : 1);
+      // Small components (thousands of them at 2 x spacing) keep one tree: there the
+      // extra trees and far cuts cost more than the few roots they would save.
+      const bool many_trees = nc >= 1024;
+      addTrees(many_trees && gq <= kFarClasses ? kTrees : 1);
       int K = static_cast<int>(P.size());
       basis = greedyBasis(pool, Wq, gq);
       double L = basis.back().first.weight;
@@ -1749,7 +1762,7 @@ computeShortestBasis(const LoopComplex& c,
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
           std::fill(hl.begin(), hl.end(), 0.0);
-        if (gq <= kFarClasses && K < kTrees) {
+        if (many_trees && gq <= kFarClasses && K < kTrees) {
           addTrees(kTrees);
           K = static_cast<int>(P.size());
           basis = greedyBasis(pool, Wq, gq);
