@@ -1758,6 +1758,7 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<std::vector<std::size_t>> far_of_class;
       MultiSourceSearch ms(comp);
       std::vector<int> block;
+      std::vector<std::vector<int>> raised; // per worker: bounds raised in this block
       while (true) {
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
@@ -1781,17 +1782,20 @@ computeShortestBasis(const LoopComplex& c,
         std::vector<std::vector<SupportEdge>> tree_support(static_cast<std::size_t>(K));
         std::vector<std::vector<Word>> tree_bits(static_cast<std::size_t>(K));
         std::vector<std::size_t> count(static_cast<std::size_t>(K * gq), 0);
-        for (int t = 0; t < K; ++t) {
-          const std::vector<Word>& Pt = P[static_cast<std::size_t>(t)];
-          for (int x = 0; x < nc; ++x)
-            for (int i = comp.offsets[static_cast<std::size_t>(x)];
-                 i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
-              const int y = comp.arcs[static_cast<std::size_t>(i)].to;
-              if (y < x)
-                continue;
+        // One pass over the edges (each annotation read once), every tree inside.
+        std::vector<Word> ae(Wq);
+        for (int x = 0; x < nc; ++x)
+          for (int i = comp.offsets[static_cast<std::size_t>(x)];
+               i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
+            const int y = comp.arcs[static_cast<std::size_t>(i)].to;
+            if (y < x)
+              continue;
+            std::fill(ae.begin(), ae.end(), Word(0));
+            ts.xorAnnotation(comp.arcs[static_cast<std::size_t>(i)].edge, ae.data());
+            for (int t = 0; t < K; ++t) {
+              const Word* Pt = P[static_cast<std::size_t>(t)].data();
               for (std::size_t w = 0; w < Wq; ++w)
-                v[w] = Pt[static_cast<std::size_t>(x) * Wq + w] ^ Pt[static_cast<std::size_t>(y) * Wq + w];
-              ts.xorAnnotation(comp.arcs[static_cast<std::size_t>(i)].edge, v.data());
+                v[w] = Pt[static_cast<std::size_t>(x) * Wq + w] ^ Pt[static_cast<std::size_t>(y) * Wq + w] ^ ae[w];
               bool nonzero = false;
               for (std::size_t w = 0; w < Wq; ++w)
                 for (Word bits = v[w]; bits; bits &= bits - 1) {
@@ -1810,7 +1814,7 @@ computeShortestBasis(const LoopComplex& c,
                 tb.insert(tb.end(), v.begin(), v.end());
               }
             }
-        }
+          }
         // Each class j takes the tree whose support of bit j has the fewest edges; the
         // chosen cocycles (one per class, each cohomologous to bit j of a) are a basis of
         // the cocycles vanishing on A, so S = the union of their supports serves as above.
@@ -1945,6 +1949,7 @@ computeShortestBasis(const LoopComplex& c,
             continue;
           const double block_radius = radius;
           std::vector<CandidatePool> lpools(static_cast<std::size_t>(nthreads), CandidatePool(Wq));
+          raised.resize(static_cast<std::size_t>(nthreads));
           std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
           runSlices(nthreads, block.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
             TreeSearch& tt = t == 0 ? ts : *helpers[t - 1];
@@ -1977,8 +1982,10 @@ computeShortestBasis(const LoopComplex& c,
               if (sr <= 2 * block_radius)
                 for (int q : tt.settledOrder()) {
                   const double lb = sr - 2 * tt.dist(q);
-                  if (lb > low[static_cast<std::size_t>(q)])
+                  if (lb > low[static_cast<std::size_t>(q)]) {
                     low[static_cast<std::size_t>(q)] = lb;
+                    raised[t].push_back(q);
+                  }
                 }
             }
           });
@@ -1987,11 +1994,11 @@ computeShortestBasis(const LoopComplex& c,
             out.stats.settled_vertices += settled_t[t];
             out.stats.candidates += cand_t[t];
           }
-          for (std::size_t q = 0; q < lower.size(); ++q) {
-            double x = lower_next[q];
-            for (const auto& hl : helper_lower)
-              x = std::max(x, hl[q]);
-            lower[q] = std::max(lower[q], x);
+          for (std::size_t t = 0; t < raised.size(); ++t) {
+            const std::vector<double>& low = t == 0 ? lower_next : helper_lower[t - 1];
+            for (int q : raised[t])
+              lower[static_cast<std::size_t>(q)] = std::max(lower[static_cast<std::size_t>(q)], low[static_cast<std::size_t>(q)]);
+            raised[t].clear();
           }
           out.stats.phase2_roots += block.size();
           basis = greedyBasis(pool, Wq, gq);
