@@ -216,7 +216,17 @@ computeAnnotation(const LoopComplex& c, Annotation& out)
   detail::BoundaryReduction red;
   std::vector<char> positive;
   const bool cleared = detail::positiveTriangles(c, positive);
+  const auto t_red = std::chrono::steady_clock::now();
   red.compute(c, uf, cleared ? &positive : nullptr);
+  if (std::getenv("PCL_LOOPS_DEBUG")) {
+    std::size_t flagged = 0, negative = 0;
+    for (char p : positive)
+      flagged += p != 0;
+    for (int kq : red.killer)
+      negative += kq >= 0;
+    std::fprintf(stderr, "  annotation: %zu triangles, %zu negative, %zu positive flagged, %zu positive unflagged, reduction %.1f ms\n",
+                 c.triangles.size(), negative, flagged, c.triangles.size() - negative - flagged, msSince(t_red));
+  }
   positive = std::vector<char>();
   const std::vector<int>& nt_index = red.nt_index;
   const std::vector<int>& nt_edge = red.nt_edge;

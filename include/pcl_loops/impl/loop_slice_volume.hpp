@@ -12,6 +12,7 @@
 #include <pcl/search/kdtree.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -37,6 +38,70 @@ vertexPosition(const LoopComplex& c, int v)
   const auto& p = c.positions[static_cast<std::size_t>(v)];
   return {p[0], p[1], p[2]};
 }
+
+/** A copy of the complex's adjacency in Z-order (Morton) of the positions, each vertex's
+ *  neighbours in their original order (so a breadth-first search visits the same
+ *  vertices in the same order as on the complex): neighbours in space are near in memory. */
+struct LocalGraph
+{
+  std::vector<int> to_local, to_global, offsets, nbr;
+  std::vector<Eigen::Vector3d> pos;
+
+  explicit LocalGraph(const LoopComplex& c)
+  {
+    const std::size_t n = c.numVertices();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d hi = -lo;
+    for (std::size_t v = 0; v < n; ++v) {
+      const Eigen::Vector3d p = vertexPosition(c, static_cast<int>(v));
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const double ext = n > 0 ? (hi - lo).maxCoeff() : 0.0;
+    auto spread = [](std::uint64_t x) { // 21 bits -> every third bit
+      x &= 0x1fffffull;
+      x = (x | x << 32) & 0x1f00000000ffffull;
+      x = (x | x << 16) & 0x1f0000ff0000ffull;
+      x = (x | x << 8) & 0x100f00f00f00f00full;
+      x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+      x = (x | x << 2) & 0x1249249249249249ull;
+      return x;
+    };
+    std::vector<std::pair<std::uint64_t, int>> keyed(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      std::uint64_t code = 0;
+      if (ext > 0 && std::isfinite(ext)) {
+        const Eigen::Vector3d t = (vertexPosition(c, static_cast<int>(v)) - lo) / ext;
+        for (int k = 0; k < 3; ++k)
+          code |= spread(static_cast<std::uint64_t>(std::min(std::max(t[k], 0.0), 1.0) * 2097151.0)) << k;
+      }
+      keyed[v] = {code, static_cast<int>(v)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    to_local.assign(n, -1);
+    to_global.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      to_global[i] = keyed[i].second;
+      to_local[static_cast<std::size_t>(keyed[i].second)] = static_cast<int>(i);
+    }
+    offsets.assign(n + 1, 0);
+    pos.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t v = static_cast<std::size_t>(to_global[i]);
+      offsets[i + 1] = offsets[i] + (c.adjacency_offsets[v + 1] - c.adjacency_offsets[v]);
+      pos[i] = vertexPosition(c, static_cast<int>(v));
+    }
+    nbr.resize(static_cast<std::size_t>(offsets[n]));
+    for (std::size_t i = 0; i < n; ++i) {
+      const int v = to_global[i];
+      int k = offsets[i];
+      for (int j = c.adjacency_offsets[static_cast<std::size_t>(v)];
+           j < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++j)
+        nbr[static_cast<std::size_t>(k++)] =
+            to_local[static_cast<std::size_t>(c.otherEnd(c.adjacency_edges[static_cast<std::size_t>(j)], v))];
+    }
+  }
+};
 
 } // namespace detail
 } // namespace pcl_loops
@@ -207,6 +272,7 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
     std::vector<Eigen::Vector3d> comp_positions;
   };
   std::vector<LoopVolume> results(tasks.size());
+  const detail::LocalGraph lg(cx);
   std::vector<char> made(tasks.size(), 0);
 
   auto run_task = [&](const Task& task, Scratch& sc, LoopVolume& vol) -> bool {
@@ -290,31 +356,36 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
     queue.clear();
     escapes.clear();
     comp_positions.clear();
-    queue.push_back(seed);
-    comp_stamp[static_cast<std::size_t>(seed)] = stamp;
+    // Breadth-first over the local copy (local ids; stamps are per local id).
+    const int ls = lg.to_local[static_cast<std::size_t>(seed)];
+    queue.push_back(ls);
+    comp_stamp[static_cast<std::size_t>(ls)] = stamp;
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const int v = queue[head];
-      comp_positions.push_back(detail::vertexPosition(cx, v));
-      const int b = cx.adjacency_offsets[static_cast<std::size_t>(v)];
-      const int e = cx.adjacency_offsets[static_cast<std::size_t>(v) + 1];
+      comp_positions.push_back(lg.pos[static_cast<std::size_t>(v)]);
+      const int b = lg.offsets[static_cast<std::size_t>(v)];
+      const int e = lg.offsets[static_cast<std::size_t>(v) + 1];
       for (int j = b; j < e; ++j) {
-        const int w = cx.otherEnd(cx.adjacency_edges[static_cast<std::size_t>(j)], v);
+        const int w = lg.nbr[static_cast<std::size_t>(j)];
         const std::size_t ws = static_cast<std::size_t>(w);
         if (comp_stamp[ws] == stamp || escape_stamp[ws] == stamp || slab_stamp[ws] == stamp)
           continue;
-        if (!in_slab(w)) {
+        const Eigen::Vector3d dw = lg.pos[ws] - P;
+        if (!(std::abs(dw.dot(TP)) <= half)) {
           slab_stamp[ws] = stamp; // seen, outside the slab
           continue;
         }
-        if (!in_ball(w)) {
+        if (!(dw.norm() <= radius)) {
           escape_stamp[ws] = stamp; // in the slab, but outside the ball
-          escapes.push_back(w);
+          escapes.push_back(lg.to_global[ws]);
           continue;
         }
         comp_stamp[ws] = stamp;
         queue.push_back(w);
       }
     }
+    for (int& v : queue)
+      v = lg.to_global[static_cast<std::size_t>(v)];
     for (int v : queue) {
       const std::size_t vs = static_cast<std::size_t>(v);
       if (vp_off[vs + 1] > vp_off[vs])
