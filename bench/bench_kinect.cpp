@@ -85,6 +85,7 @@ main(int argc, char** argv)
   int repeats = 15;
   std::vector<std::string> sources;
   FramePipelineOptions o; // the app's defaults: franka_panda hand
+  o.threads = 1;          // one worker: the thread CPU time below is then the whole cost
   std::string rendered;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

@@ -2036,12 +2036,13 @@ computeShortestBasis(const LoopComplex& c,
           ++next;
         const double w_next = next < basis.size() ? basis[next].first.weight : L;
         // With many classes left, at least doubling keeps the levels few. With a few
-        // left, w_next / 2 (which certifies that loop at least) but at most 4 rho: w_next
-        // may be a poor upper bound (a long candidate of a class whose shortest loop is
-        // small), and a level's cost grows with its radius, while a small-radius level
-        // is cheap (the far-cut bound skips the roots of the long classes).
+        // left, w_next / 2 (which certifies that loop at least) when that is within 6 rho,
+        // else 4 rho: w_next may be a poor upper bound (a long candidate of a class whose
+        // shortest loop is small), and a level's cost grows with its radius, while a
+        // small-radius level is cheap (the far-cut bound skips the long classes' roots).
         const bool few_left = gq - static_cast<int>(next) <= 16;
-        rho = std::min(L / 2, few_left ? std::min(w_next / 2, 4.0 * rho) : std::max(w_next / 2, 2.0 * rho));
+        rho = std::min(L / 2, few_left ? (w_next / 2 <= 6.0 * rho ? w_next / 2 : 4.0 * rho)
+                                       : std::max(w_next / 2, 2.0 * rho));
         if (next == 0)
           continue;
         for (std::size_t i = 0; i < next; ++i)

@@ -82,6 +82,7 @@ processCluster(ClusterResult& c, const FramePipelineOptions& o)
       p.setMinPersistence(o.min_persistence * c.mean_spacing);
     p.setMinLoopDiameter(o.min_loop_diameter);
     p.setLoopPointStep(o.loop_point_step);
+    p.setNumberOfThreads(o.threads);
     for (const auto& h : o.hands)
       p.addEndEffector(h);
     ok = p.compute(c.grasps);
@@ -111,6 +112,7 @@ processCluster(ClusterResult& c, const FramePipelineOptions& o)
       extractor.setInputCloud(c.cloud);
       extractor.setInputComplex(c.grasps.complex);
       extractor.setMinLoopDiameter(o.min_loop_diameter);
+      extractor.setNumberOfThreads(o.threads);
       if (o.auto_d) {
         extractor.setFiltrationPersistence(c.grasps.persistence);
         extractor.setMinPersistence(o.min_persistence * c.mean_spacing);

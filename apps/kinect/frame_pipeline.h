@@ -51,6 +51,9 @@ struct FramePipelineOptions
   double min_persistence = 6.0;
   double min_loop_diameter = 0.035;
   double loop_point_step = 0;
+  /** \brief Worker threads of the loop search and the slice volumes per cluster
+   *  (0: one per core; the results do not depend on it). */
+  unsigned threads = 0;
   std::vector<EndEffector> hands; ///< empty: loops only
 };
 
