@@ -23,7 +23,7 @@ timeouts = [r for r in rows if "status" in r]
 def f(x, nd=0):
     return f"{x:,.{nd}f}"
 
-print("| shape | points | d / spacing | components | rank H1 | CGAL triangulation ms | K_d extraction ms | loop stage ms (exact, 2 threads) | loop stage CPU ms | loops / Delaunay stage | earlier / now | exact vs plain | approximate ms | approximate length excess | peak B/point above input (exact) |")
+print("| shape | points | d / spacing | components | rank H1 | CGAL triangulation ms | K_d extraction ms | loop stage ms (exact, 2 threads) | loop stage CPU ms | loops / Delaunay stage | loops / Delaunay, earlier run | exact vs plain | approximate ms | approximate length excess | peak B/point above input (exact) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for (shape, n, fac, mode), r in sorted(cfg.items()):
     if mode != "exact":
@@ -41,7 +41,8 @@ for (shape, n, fac, mode), r in sorted(cfg.items()):
     b = before.get((shape, n, fac))
     if b is not None and abs(b["basis_length"] - r["basis_length"]) > 1e-9 * max(1.0, r["basis_length"]):
         raise SystemExit(f"basis length changed for {shape} {n} {fac}: {b['basis_length']} -> {r['basis_length']}")
-    speedup = f"{b['loop_stage_ms'] / max(r['loop_stage_ms'], 1e-9):.1f} x" if b else ""
+    # The earlier run was on another machine: compare the ratios to the Delaunay stage.
+    speedup = f"{b['loop_stage_ms'] / max(b['delaunay_stage_ms'], 1e-9):.2f}" if b else ""
     print(f"| {shape} | {n:,} | {fac:g} | {r['components']:,} | {r['rank']:,} | {f(r['triangulation_ms'], 1)} | "
           f"{f(r['extraction_ms'], 1)} | {f(r['loop_stage_ms'], 1)} | {f(r.get('loop_stage_cpu_ms', 0), 1)} | {ratio:.2f} | {speedup} | {vs_plain} | {ap} | {ex} | "
           f"{f(r['peak_above_input_bytes_per_point'])} |")
