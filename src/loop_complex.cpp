@@ -9,6 +9,9 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -477,6 +480,48 @@ restrictComplex(const LoopComplex& complex, double d)
   }
   c.num_tetrahedra = c.tetrahedra.size();
   return c;
+}
+
+std::vector<int>
+zOrder(const LoopComplex& c, std::vector<int> vertices)
+{
+  if (c.positions.size() != c.numVertices() || vertices.size() < 2)
+    return vertices;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::array<double, 3> lo{inf, inf, inf}, hi{-inf, -inf, -inf};
+  for (int v : vertices)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], c.positions[static_cast<std::size_t>(v)][k]);
+      hi[k] = std::max(hi[k], c.positions[static_cast<std::size_t>(v)][k]);
+    }
+  double ext = 0;
+  for (int k = 0; k < 3; ++k)
+    ext = std::max(ext, hi[k] - lo[k]);
+  if (!(ext > 0 && std::isfinite(ext)))
+    return vertices;
+  auto spread = [](std::uint64_t x) { // 21 bits -> every third bit
+    x &= 0x1fffffull;
+    x = (x | x << 32) & 0x1f00000000ffffull;
+    x = (x | x << 16) & 0x1f0000ff0000ffull;
+    x = (x | x << 8) & 0x100f00f00f00f00full;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
+  };
+  std::vector<std::pair<std::uint64_t, int>> keyed;
+  keyed.reserve(vertices.size());
+  for (int v : vertices) {
+    std::uint64_t code = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double t = (c.positions[static_cast<std::size_t>(v)][k] - lo[k]) / ext;
+      code |= spread(static_cast<std::uint64_t>(std::min(std::max(t, 0.0), 1.0) * 2097151.0)) << k;
+    }
+    keyed.emplace_back(code, v);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t i = 0; i < keyed.size(); ++i)
+    vertices[i] = keyed[i].second;
+  return vertices;
 }
 
 } // namespace pcl_loops

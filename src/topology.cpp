@@ -7,6 +7,7 @@
 #include <pcl_loops/topology.h>
 
 #include "boundary_reduction.h"
+#include <pcl_loops/impl/workers.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -48,50 +49,14 @@ msSince(std::chrono::steady_clock::time_point t0)
 using detail::UnionFind;
 using detail::xorSorted;
 
-/** Worker count for \a requested (0: hardware threads), at most 16. */
-int
-workerCount(int requested)
-{
-  int t = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
-  return std::max(1, std::min(t, 16));
-}
-
 /** Runs f(t, begin, end) for \a threads contiguous slices of [0, n) (slice t on worker t,
- *  slice 0 on the calling thread) and rethrows the first exception after all joined. */
+ *  slice 0 on the calling thread); see detail::runWorkers. */
 template <typename F>
 void
-runSlices(int threads, std::size_t n, F&& f)
+runSlices(std::size_t threads, std::size_t n, F&& f)
 {
-  const std::size_t t_count = std::max<std::size_t>(
-      1, std::min<std::size_t>(static_cast<std::size_t>(threads), n));
-  auto bounds = [&](std::size_t t) { return n * t / t_count; };
-  if (t_count == 1) {
-    f(std::size_t(0), std::size_t(0), n);
-    return;
-  }
-  std::vector<std::exception_ptr> errors(t_count);
-  std::vector<std::thread> workers;
-  workers.reserve(t_count - 1);
-  for (std::size_t t = 1; t < t_count; ++t)
-    workers.emplace_back([&, t] {
-      try {
-        f(t, bounds(t), bounds(t + 1));
-      }
-      catch (...) {
-        errors[t] = std::current_exception();
-      }
-    });
-  try {
-    f(std::size_t(0), bounds(0), bounds(1));
-  }
-  catch (...) {
-    errors[0] = std::current_exception();
-  }
-  for (auto& w : workers)
-    w.join();
-  for (auto& e : errors)
-    if (e)
-      std::rethrow_exception(e);
+  const std::size_t t_count = std::max<std::size_t>(1, std::min(threads, n));
+  detail::runWorkers(t_count, [&](std::size_t t) { f(t, n * t / t_count, n * (t + 1) / t_count); });
 }
 
 } // namespace
@@ -977,43 +942,7 @@ makeComponent(const LoopComplex& c,
   // Local order along a Z-order (Morton) curve of the positions: neighbours in space are
   // near in memory, which the trees below touch in that pattern (an input in random
   // order otherwise makes every relaxation a cache miss). Ties by global id.
-  comp.vertices = comp_vertices;
-  if (c.positions.size() == c.numVertices() && comp.vertices.size() > 1) {
-    std::array<double, 3> lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
-    for (int v : comp.vertices)
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], c.positions[static_cast<std::size_t>(v)][k]);
-        hi[k] = std::max(hi[k], c.positions[static_cast<std::size_t>(v)][k]);
-      }
-    double ext = 0;
-    for (int k = 0; k < 3; ++k)
-      ext = std::max(ext, hi[k] - lo[k]);
-    if (ext > 0 && std::isfinite(ext)) {
-      auto spread = [](std::uint64_t x) { // 21 bits -> every third bit
-        x &= 0x1fffffull;
-        x = (x | x << 32) & 0x1f00000000ffffull;
-        x = (x | x << 16) & 0x1f0000ff0000ffull;
-        x = (x | x << 8) & 0x100f00f00f00f00full;
-        x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-        x = (x | x << 2) & 0x1249249249249249ull;
-        return x;
-      };
-      std::vector<std::pair<std::uint64_t, int>> keyed;
-      keyed.reserve(comp.vertices.size());
-      for (int v : comp.vertices) {
-        std::uint64_t code = 0;
-        for (int k = 0; k < 3; ++k) {
-          const double t = (c.positions[static_cast<std::size_t>(v)][k] - lo[k]) / ext;
-          const auto q = static_cast<std::uint64_t>(std::min(std::max(t, 0.0), 1.0) * 2097151.0);
-          code |= spread(q) << k;
-        }
-        keyed.emplace_back(code, v);
-      }
-      std::sort(keyed.begin(), keyed.end());
-      for (std::size_t i = 0; i < keyed.size(); ++i)
-        comp.vertices[i] = keyed[i].second;
-    }
-  }
+  comp.vertices = zOrder(c, comp_vertices);
   const std::vector<int>& ordered = comp.vertices;
   comp.g = g;
   comp.words = static_cast<std::size_t>((g + 63) / 64);
@@ -1473,7 +1402,7 @@ computeShortestBasis(const LoopComplex& c,
       (options.first_phase_radius > 0 ? options.first_phase_radius : 2.5) * median_edge;
 
   const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
-  const int workers = workerCount(options.threads);
+  const int workers = static_cast<int>(detail::workerCount(static_cast<unsigned>(std::max(options.threads, 0))));
   std::vector<int> global_to_local(c.numVertices(), -1);
   for (int k = 0; k < ann.num_components; ++k) {
     int g = class_begin[static_cast<std::size_t>(k) + 1] - class_begin[static_cast<std::size_t>(k)];
@@ -1550,7 +1479,7 @@ computeShortestBasis(const LoopComplex& c,
       }
       std::vector<SparsePool> spools(static_cast<std::size_t>(nthreads));
       std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
-      runSlices(nthreads, sroots.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
+      runSlices(static_cast<std::size_t>(nthreads), sroots.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
         SparseTreeSearch sts(comp);
         for (std::size_t i = b; i < e; ++i)
           settled_t[t] += sts.run(sroots[i], rho_s, spools[t], &cand_t[t]);
@@ -1708,7 +1637,7 @@ computeShortestBasis(const LoopComplex& c,
         P.resize(base + fresh.size(), std::vector<Word>(static_cast<std::size_t>(nc) * Wq));
         std::vector<CandidatePool> tpools(fresh.size(), CandidatePool(Wq));
         std::vector<std::size_t> st(fresh.size(), 0), cn(fresh.size(), 0);
-        runSlices(parallel ? workers : 1, fresh.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
+        runSlices(static_cast<std::size_t>(parallel ? workers : 1), fresh.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
           std::unique_ptr<TreeSearch> own;
           if (t > 0)
             own = std::make_unique<TreeSearch>(comp);
@@ -1961,7 +1890,7 @@ computeShortestBasis(const LoopComplex& c,
           std::vector<CandidatePool> lpools(static_cast<std::size_t>(nthreads), CandidatePool(Wq));
           raised.resize(static_cast<std::size_t>(nthreads));
           std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
-          runSlices(nthreads, block.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
+          runSlices(static_cast<std::size_t>(nthreads), block.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
             TreeSearch& tt = t == 0 ? ts : *helpers[t - 1];
             std::vector<double>& low = t == 0 ? lower_next : helper_lower[t - 1];
             PrunePotential pot;

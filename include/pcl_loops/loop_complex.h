@@ -164,6 +164,12 @@ makeComplex(const std::vector<std::array<double, 3>>& positions,
             const std::vector<std::array<int, 3>>& triangle_list,
             double d);
 
+/** \brief \a vertices sorted along a Z-order (Morton) curve of their positions over
+ *  their bounding box, ties by id: neighbours in space come out near each other. Returned
+ *  unchanged without positions or when they span no extent. */
+PCL_LOOPS_EXPORTS std::vector<int>
+zOrder(const LoopComplex& complex, std::vector<int> vertices);
+
 /** \brief Restricts a complex to edges shorter than \a d (a sub-level set of the
  *  filtration); vertices are kept. Used to sweep d without a new triangulation. */
 PCL_LOOPS_EXPORTS LoopComplex

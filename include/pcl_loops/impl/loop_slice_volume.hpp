@@ -6,6 +6,7 @@
 
 #include <array>
 
+#include <pcl_loops/impl/workers.hpp>
 #include <pcl_loops/loop_slice_volume.h>
 
 #include <pcl/console/print.h>
@@ -50,40 +51,13 @@ struct LocalGraph
   explicit LocalGraph(const LoopComplex& c)
   {
     const std::size_t n = c.numVertices();
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector3d hi = -lo;
-    for (std::size_t v = 0; v < n; ++v) {
-      const Eigen::Vector3d p = vertexPosition(c, static_cast<int>(v));
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    const double ext = n > 0 ? (hi - lo).maxCoeff() : 0.0;
-    auto spread = [](std::uint64_t x) { // 21 bits -> every third bit
-      x &= 0x1fffffull;
-      x = (x | x << 32) & 0x1f00000000ffffull;
-      x = (x | x << 16) & 0x1f0000ff0000ffull;
-      x = (x | x << 8) & 0x100f00f00f00f00full;
-      x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-      x = (x | x << 2) & 0x1249249249249249ull;
-      return x;
-    };
-    std::vector<std::pair<std::uint64_t, int>> keyed(n);
-    for (std::size_t v = 0; v < n; ++v) {
-      std::uint64_t code = 0;
-      if (ext > 0 && std::isfinite(ext)) {
-        const Eigen::Vector3d t = (vertexPosition(c, static_cast<int>(v)) - lo) / ext;
-        for (int k = 0; k < 3; ++k)
-          code |= spread(static_cast<std::uint64_t>(std::min(std::max(t[k], 0.0), 1.0) * 2097151.0)) << k;
-      }
-      keyed[v] = {code, static_cast<int>(v)};
-    }
-    std::sort(keyed.begin(), keyed.end());
+    std::vector<int> all(n);
+    for (std::size_t v = 0; v < n; ++v)
+      all[v] = static_cast<int>(v);
+    to_global = zOrder(c, all);
     to_local.assign(n, -1);
-    to_global.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      to_global[i] = keyed[i].second;
-      to_local[static_cast<std::size_t>(keyed[i].second)] = static_cast<int>(i);
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      to_local[static_cast<std::size_t>(to_global[i])] = static_cast<int>(i);
     offsets.assign(n + 1, 0);
     pos.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -434,9 +408,7 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
     return true;
   };
 
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers = std::max<std::size_t>(1,
-      std::min<std::size_t>({threads_ > 0 ? threads_ : hw, 16, tasks.size() / 4 + 1}));
+  const std::size_t workers = std::min(detail::workerCount(threads_), tasks.size() / 4 + 1);
   auto run_range = [&](std::size_t w) {
     Scratch sc;
     sc.slab_stamp.assign(static_cast<std::size_t>(nv), -1);
@@ -445,17 +417,8 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
     for (std::size_t i = w; i < tasks.size(); i += workers) // interleaved: neighbours cost alike
       made[i] = run_task(tasks[i], sc, results[i]) ? 1 : 0;
   };
-  if (workers == 1)
-    run_range(0);
-  else {
-    // Independent points (the search tree is only read); results keep the task order.
-    std::vector<std::thread> pool;
-    for (std::size_t w = 1; w < workers; ++w)
-      pool.emplace_back(run_range, w);
-    run_range(0);
-    for (auto& t : pool)
-      t.join();
-  }
+  // Independent points (the search tree is only read); results keep the task order.
+  detail::runWorkers(workers, run_range);
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     if (made[i])
       volumes.push_back(std::move(results[i]));
