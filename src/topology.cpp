@@ -936,7 +936,8 @@ makeComponent(const LoopComplex& c,
               const std::vector<int>& comp_vertices,
               int class_begin,
               int g,
-              std::vector<int>& global_to_local)
+              std::vector<int>& global_to_local,
+              std::vector<int>& edge_to_local)
 {
   Component comp;
   // Local order along a Z-order (Morton) curve of the positions: neighbours in space are
@@ -958,7 +959,13 @@ makeComponent(const LoopComplex& c,
       if (c.edges[static_cast<std::size_t>(e)].u == v)
         edges.push_back(e);
     }
-  std::sort(edges.begin(), edges.end());
+  // (A component with every edge of the complex has them all: already 0..E-1 then.)
+  if (edges.size() != c.edges.size())
+    std::sort(edges.begin(), edges.end());
+  else
+    std::iota(edges.begin(), edges.end(), 0);
+  for (std::size_t le = 0; le < edges.size(); ++le)
+    edge_to_local[static_cast<std::size_t>(edges[le])] = static_cast<int>(le);
   comp.edge_global = edges;
   comp.ann_offsets.assign(edges.size() + 1, 0);
   for (std::size_t le = 0; le < edges.size(); ++le) {
@@ -982,8 +989,7 @@ makeComponent(const LoopComplex& c,
       const int e = c.adjacency_edges[static_cast<std::size_t>(i)];
       const int w = c.otherEnd(e, v);
       comp.arcs[static_cast<std::size_t>(k)].to = global_to_local[static_cast<std::size_t>(w)];
-      comp.arcs[static_cast<std::size_t>(k)].edge = static_cast<int>(
-          std::lower_bound(edges.begin(), edges.end(), e) - edges.begin());
+      comp.arcs[static_cast<std::size_t>(k)].edge = edge_to_local[static_cast<std::size_t>(e)];
       comp.arcs[static_cast<std::size_t>(k)].len = c.edges[static_cast<std::size_t>(e)].length;
     }
   }
@@ -1404,13 +1410,15 @@ computeShortestBasis(const LoopComplex& c,
   const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
   const int workers = static_cast<int>(detail::workerCount(static_cast<unsigned>(std::max(options.threads, 0))));
   std::vector<int> global_to_local(c.numVertices(), -1);
+  std::vector<int> edge_to_local(c.edges.size(), -1); // entries of the current component
   for (int k = 0; k < ann.num_components; ++k) {
     int g = class_begin[static_cast<std::size_t>(k) + 1] - class_begin[static_cast<std::size_t>(k)];
     if (g == 0)
       continue;
     ++out.stats.components_with_loops;
     Component comp = makeComponent(c, ann, comp_vertices[static_cast<std::size_t>(k)],
-                                   class_begin[static_cast<std::size_t>(k)], g, global_to_local);
+                                   class_begin[static_cast<std::size_t>(k)], g, global_to_local,
+                                   edge_to_local);
     std::size_t W = comp.words;
     const int nc = static_cast<int>(comp.vertices.size());
     TreeSearch ts(comp);
