@@ -488,8 +488,27 @@ struct Component
   std::vector<int> edge_global;   // local edge -> global edge
   std::vector<int> ann_offsets;   // local edge -> sparse annotation (local class ids)
   std::vector<int> ann_ids;
+  // One bit per local edge: its annotation is not empty. Most are empty; this array is
+  // small enough to stay in cache, the offsets above are not (edges are in filtration
+  // order, the searches walk them in space order).
+  std::vector<std::uint64_t> ann_nonzero;
   int g = 0;
   std::size_t words = 0;
+
+  void
+  refreshNonzero()
+  {
+    const std::size_t m = ann_offsets.empty() ? 0 : ann_offsets.size() - 1;
+    ann_nonzero.assign((m + 63) / 64, 0);
+    for (std::size_t le = 0; le < m; ++le)
+      if (ann_offsets[le + 1] > ann_offsets[le])
+        ann_nonzero[le >> 6] |= std::uint64_t(1) << (le & 63);
+  }
+  bool
+  hasAnnotation(int le) const
+  {
+    return (ann_nonzero[static_cast<std::size_t>(le) >> 6] >> (le & 63)) & 1;
+  }
 };
 
 /** Monotone priority queue (radix heap) for Dijkstra: keys are non-negative doubles,
@@ -753,6 +772,8 @@ public:
   void
   xorAnnotation(int local_edge, Word* bits) const
   {
+    if (!c_.hasAnnotation(local_edge))
+      return;
     for (int i = c_.ann_offsets[static_cast<std::size_t>(local_edge)];
          i < c_.ann_offsets[static_cast<std::size_t>(local_edge) + 1]; ++i) {
       const int g = c_.ann_ids[static_cast<std::size_t>(i)];
@@ -993,6 +1014,7 @@ makeComponent(const LoopComplex& c,
       comp.arcs[static_cast<std::size_t>(k)].len = c.edges[static_cast<std::size_t>(e)].length;
     }
   }
+  comp.refreshNonzero();
   return comp;
 }
 
@@ -1186,23 +1208,30 @@ public:
       if (top.first > radius)
         break;
       slot_[vs] = static_cast<int>(off_.size());
-      // P(v) = P(parent) + a(parent edge), appended to the arena.
-      if (parent_[vs] >= 0) {
-        const int ps = slot_[static_cast<std::size_t>(parent_[vs])];
-        const int pe = parent_edge_[vs];
-        xorSorted(arena_.data() + off_[static_cast<std::size_t>(ps)].first,
-                  static_cast<std::size_t>(off_[static_cast<std::size_t>(ps)].second),
-                  c_.ann_ids.data() + c_.ann_offsets[static_cast<std::size_t>(pe)],
-                  static_cast<std::size_t>(c_.ann_offsets[static_cast<std::size_t>(pe) + 1] -
-                                           c_.ann_offsets[static_cast<std::size_t>(pe)]),
-                  tmp_);
+      // P(v) = P(parent) + a(parent edge), appended to the arena (or the parent's entry
+      // itself when a(parent edge) = 0: entries are never changed).
+      if (parent_[vs] >= 0 && !c_.hasAnnotation(parent_edge_[vs])) {
+        const auto parent_entry = off_[static_cast<std::size_t>(slot_[static_cast<std::size_t>(parent_[vs])])];
+        off_.push_back(parent_entry);
       }
-      else
-        tmp_.clear();
-      off_.emplace_back(static_cast<int>(arena_.size()), static_cast<int>(tmp_.size()));
-      arena_.insert(arena_.end(), tmp_.begin(), tmp_.end());
-      if (arena_.size() > max_arena)
-        return std::numeric_limits<std::size_t>::max();
+      else {
+        if (parent_[vs] >= 0) {
+          const int ps = slot_[static_cast<std::size_t>(parent_[vs])];
+          const int pe = parent_edge_[vs];
+          xorSorted(arena_.data() + off_[static_cast<std::size_t>(ps)].first,
+                    static_cast<std::size_t>(off_[static_cast<std::size_t>(ps)].second),
+                    c_.ann_ids.data() + c_.ann_offsets[static_cast<std::size_t>(pe)],
+                    static_cast<std::size_t>(c_.ann_offsets[static_cast<std::size_t>(pe) + 1] -
+                                             c_.ann_offsets[static_cast<std::size_t>(pe)]),
+                    tmp_);
+        }
+        else
+          tmp_.clear();
+        off_.emplace_back(static_cast<int>(arena_.size()), static_cast<int>(tmp_.size()));
+        arena_.insert(arena_.end(), tmp_.begin(), tmp_.end());
+        if (arena_.size() > max_arena)
+          return std::numeric_limits<std::size_t>::max();
+      }
       ++settled;
       const double dv = dist_[vs];
       const auto pv = off_.back();
@@ -1214,13 +1243,21 @@ public:
           if (e == parent_edge_[vs] || !pool)
             continue;
           const auto pw = off_[static_cast<std::size_t>(slot_[ws])];
-          xorSorted(arena_.data() + pv.first, static_cast<std::size_t>(pv.second),
-                    arena_.data() + pw.first, static_cast<std::size_t>(pw.second), tmp_);
-          xorSorted(tmp_.data(), tmp_.size(),
-                    c_.ann_ids.data() + c_.ann_offsets[static_cast<std::size_t>(e)],
-                    static_cast<std::size_t>(c_.ann_offsets[static_cast<std::size_t>(e) + 1] -
-                                             c_.ann_offsets[static_cast<std::size_t>(e)]),
-                    key_);
+          if (!c_.hasAnnotation(e)) {
+            if (pv == pw)
+              continue; // the same entry: zero class
+            xorSorted(arena_.data() + pv.first, static_cast<std::size_t>(pv.second),
+                      arena_.data() + pw.first, static_cast<std::size_t>(pw.second), key_);
+          }
+          else {
+            xorSorted(arena_.data() + pv.first, static_cast<std::size_t>(pv.second),
+                      arena_.data() + pw.first, static_cast<std::size_t>(pw.second), tmp_);
+            xorSorted(tmp_.data(), tmp_.size(),
+                      c_.ann_ids.data() + c_.ann_offsets[static_cast<std::size_t>(e)],
+                      static_cast<std::size_t>(c_.ann_offsets[static_cast<std::size_t>(e) + 1] -
+                                               c_.ann_offsets[static_cast<std::size_t>(e)]),
+                      key_);
+          }
           if (!key_.empty()) {
             Candidate cand;
             cand.weight = dv + c_.arcs[static_cast<std::size_t>(i)].len + dist_[ws];
@@ -1364,6 +1401,7 @@ projectAnnotation(Component& comp, const std::vector<Word>& T, std::size_t wn, i
   }
   comp.ann_offsets.swap(new_off);
   comp.ann_ids.swap(new_ids);
+  comp.refreshNonzero();
   comp.g = m;
   comp.words = wn;
 }
@@ -1704,8 +1742,19 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<std::vector<float>> far_dist;     // D_j^t (corridor potentials)
       std::vector<std::vector<std::size_t>> far_of_class;
       MultiSourceSearch ms(comp);
+      std::vector<std::unique_ptr<MultiSourceSearch>> far_searches; // workers 1.. (lazily)
       std::vector<int> block;
       std::vector<std::vector<int>> raised; // per worker: bounds raised in this block
+      struct SupportEdge
+      {
+        int x, y;
+        std::size_t bits; // offset of Wq words in tree_bits[t]
+      };
+      std::vector<std::vector<SupportEdge>> tree_support; // per tree: (x, y, a'_t(x y)) != 0
+      std::vector<std::vector<Word>> tree_bits;
+      std::vector<int> pick;                           // per class: its thinnest tree
+      std::vector<std::vector<Word>> support_mask;     // per support edge: its classes
+      int supports_valid_for_K = -1;                   // -1: to be computed
       while (true) {
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
@@ -1717,17 +1766,17 @@ computeShortestBasis(const LoopComplex& c,
           L = basis.back().first.weight;
           rho = std::min(rho, L / 2);
         }
+        // The supports, their cover (the roots) and the classes' choices depend only on
+        // the trees and the class space: a level that certified nothing (no projection)
+        // and added no tree reuses them; only the far-cut bounds (radius rho) are new.
+        if (supports_valid_for_K != K) {
+        supports_valid_for_K = K;
         support.clear();
         std::fill(sdeg.begin(), sdeg.end(), 0);
         v.assign(Wq, 0);
         // Supports of every tree's representatives: (x, y, a'_t(x y)) for a'_t != 0.
-        struct SupportEdge
-        {
-          int x, y;
-          std::size_t bits; // offset of Wq words in support_bits
-        };
-        std::vector<std::vector<SupportEdge>> tree_support(static_cast<std::size_t>(K));
-        std::vector<std::vector<Word>> tree_bits(static_cast<std::size_t>(K));
+        tree_support.assign(static_cast<std::size_t>(K), {});
+        tree_bits.assign(static_cast<std::size_t>(K), {});
         std::vector<std::size_t> count(static_cast<std::size_t>(K * gq), 0);
         // One pass over the edges (each annotation read once), every tree inside.
         std::vector<Word> ae(Wq);
@@ -1765,7 +1814,7 @@ computeShortestBasis(const LoopComplex& c,
         // Each class j takes the tree whose support of bit j has the fewest edges; the
         // chosen cocycles (one per class, each cohomologous to bit j of a) are a basis of
         // the cocycles vanishing on A, so S = the union of their supports serves as above.
-        std::vector<int> pick(static_cast<std::size_t>(gq), 0);
+        pick.assign(static_cast<std::size_t>(gq), 0);
         std::vector<std::vector<Word>> take(static_cast<std::size_t>(K), std::vector<Word>(Wq, 0));
         for (int j = 0; j < gq; ++j) {
           for (int t = 1; t < K; ++t)
@@ -1789,7 +1838,7 @@ computeShortestBasis(const LoopComplex& c,
           }
         std::sort(chosen_edges.begin(), chosen_edges.end(),
                   [](const auto& p, const auto& q) { return p.first < q.first; });
-        std::vector<std::vector<Word>> support_mask;
+        support_mask.clear();
         for (auto& ce : chosen_edges) {
           if (!support.empty() && support.back() == ce.first) {
             for (std::size_t w = 0; w < Wq; ++w)
@@ -1805,6 +1854,7 @@ computeShortestBasis(const LoopComplex& c,
         // covers most uncovered support edges). Both ends of an edge lie on every cycle
         // through it, so either end serves as its root.
         roots = vertexCover(support, sdeg, chosen);
+        }
         // Far-cut bounds. A closed walk with bit j contains an edge of the support of
         // bit j of every tree's representative, so through root r it is at least
         // 2 d(r, ends of that support). J(r) = classes of the support edges r covers;
@@ -1832,38 +1882,67 @@ computeShortestBasis(const LoopComplex& c,
               for (Word bits = J[static_cast<std::size_t>(r) * Wq + w]; bits; bits &= bits - 1)
                 roots_of[w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))].push_back(r);
           }
-          std::vector<double> lbj(static_cast<std::size_t>(nc), 0.0);
-          std::vector<int> sources;
-          for (int j = 0; j < gq; ++j) {
-            const auto& rj = roots_of[static_cast<std::size_t>(j)];
-            if (rj.empty())
-              continue;
-            for (int r : rj)
-              lbj[static_cast<std::size_t>(r)] = 0.0;
-            for (int t = 0; t < K; ++t) {
-              if (t == pick[static_cast<std::size_t>(j)])
-                continue;
+          // One multi-source search per (class j, other tree t), on the workers; the
+          // results are combined in (j, t) order, so they do not depend on the workers.
+          struct FarTask
+          {
+            int j, t;
+            std::vector<double> lb; // 2 d(r, support) per root r of class j
+            std::vector<float> f;   // D_j^t for the corridors
+          };
+          std::vector<FarTask> tasks;
+          for (int j = 0; j < gq; ++j)
+            if (!roots_of[static_cast<std::size_t>(j)].empty())
+              for (int t = 0; t < K; ++t)
+                if (t != pick[static_cast<std::size_t>(j)])
+                  tasks.push_back({j, t, {}, {}});
+          const std::size_t far_workers = parallel && tasks.size() > 1 ? static_cast<std::size_t>(workers) : 1;
+          while (far_searches.size() + 1 < far_workers)
+            far_searches.push_back(std::make_unique<MultiSourceSearch>(comp));
+          const std::size_t far_count = std::max<std::size_t>(1, std::min(far_workers, tasks.size()));
+          detail::runWorkers(far_count, [&](std::size_t w) {
+            MultiSourceSearch& m = w == 0 ? ms : *far_searches[w - 1];
+            std::vector<int> sources;
+            for (std::size_t q = w; q < tasks.size(); q += far_count) { // interleaved
+              FarTask& task = tasks[q];
+              const int j = task.j, t = task.t;
               sources.clear();
               for (const SupportEdge& se : tree_support[static_cast<std::size_t>(t)])
                 if ((tree_bits[static_cast<std::size_t>(t)][se.bits + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1) {
                   sources.push_back(se.x);
                   sources.push_back(se.y);
                 }
-              const std::vector<double>& dj = ms.run(sources, rho);
-              for (int r : rj)
-                lbj[static_cast<std::size_t>(r)] = std::max(lbj[static_cast<std::size_t>(r)], 2 * dj[static_cast<std::size_t>(r)]);
+              const std::vector<double>& dj = m.run(sources, rho);
+              const auto& rj = roots_of[static_cast<std::size_t>(j)];
+              task.lb.resize(rj.size());
+              for (std::size_t i = 0; i < rj.size(); ++i)
+                task.lb[i] = 2 * dj[static_cast<std::size_t>(rj[i])];
               if (corridors) {
                 // Kept as floats rounded down (beyond rho only "> rho" is known).
-                std::vector<float> f(static_cast<std::size_t>(nc));
-                for (std::size_t x = 0; x < f.size(); ++x) {
+                task.f.resize(static_cast<std::size_t>(nc));
+                for (std::size_t x = 0; x < task.f.size(); ++x) {
                   const double dx = std::min(dj[x], rho);
                   float fx = static_cast<float>(dx);
                   if (static_cast<double>(fx) > dx)
                     fx = std::nextafter(fx, 0.0f);
-                  f[x] = fx;
+                  task.f[x] = fx;
                 }
+              }
+            }
+          });
+          // sb(r) = min over the classes j of r of (max over the other trees t).
+          std::vector<double> lbj(static_cast<std::size_t>(nc), 0.0);
+          for (std::size_t q = 0; q < tasks.size();) {
+            const int j = tasks[q].j;
+            const auto& rj = roots_of[static_cast<std::size_t>(j)];
+            for (int r : rj)
+              lbj[static_cast<std::size_t>(r)] = 0.0;
+            for (; q < tasks.size() && tasks[q].j == j; ++q) {
+              for (std::size_t i = 0; i < rj.size(); ++i)
+                lbj[static_cast<std::size_t>(rj[i])] = std::max(lbj[static_cast<std::size_t>(rj[i])], tasks[q].lb[i]);
+              if (corridors) {
                 far_of_class[static_cast<std::size_t>(j)].push_back(far_dist.size());
-                far_dist.push_back(std::move(f));
+                far_dist.push_back(std::move(tasks[q].f));
               }
             }
             for (int r : rj)
@@ -2000,6 +2079,7 @@ computeShortestBasis(const LoopComplex& c,
         int m = 0;
         const std::vector<Word> T = quotientFromEchelon(sparse_rows, pivot_row, gq, Wn, m);
         projectAnnotation(comp, T, Wn, m);
+        supports_valid_for_K = -1;
         auto project = [&](const Word* x, Word* y) {
           std::fill(y, y + Wn, Word(0));
           for (std::size_t w = 0; w < Wq; ++w)
