@@ -1778,39 +1778,73 @@ computeShortestBasis(const LoopComplex& c,
         tree_support.assign(static_cast<std::size_t>(K), {});
         tree_bits.assign(static_cast<std::size_t>(K), {});
         std::vector<std::size_t> count(static_cast<std::size_t>(K * gq), 0);
-        // One pass over the edges (each annotation read once), every tree inside.
-        std::vector<Word> ae(Wq);
-        for (int x = 0; x < nc; ++x)
-          for (int i = comp.offsets[static_cast<std::size_t>(x)];
-               i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
-            const int y = comp.arcs[static_cast<std::size_t>(i)].to;
-            if (y < x)
-              continue;
-            std::fill(ae.begin(), ae.end(), Word(0));
-            ts.xorAnnotation(comp.arcs[static_cast<std::size_t>(i)].edge, ae.data());
-            for (int t = 0; t < K; ++t) {
-              const Word* Pt = P[static_cast<std::size_t>(t)].data();
-              for (std::size_t w = 0; w < Wq; ++w)
-                v[w] = Pt[static_cast<std::size_t>(x) * Wq + w] ^ Pt[static_cast<std::size_t>(y) * Wq + w] ^ ae[w];
-              bool nonzero = false;
-              for (std::size_t w = 0; w < Wq; ++w)
-                for (Word bits = v[w]; bits; bits &= bits - 1) {
-                  nonzero = true;
-                  ++count[static_cast<std::size_t>(t * gq) + w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
+        // One pass over the edges (each annotation read once), every tree inside; slices
+        // of the vertices on the workers, concatenated in vertex order.
+        struct SupportPart
+        {
+          std::vector<std::size_t> count;
+          std::vector<std::pair<int, int>> support; // K == 1
+          std::vector<std::vector<SupportEdge>> tree_support;
+          std::vector<std::vector<Word>> tree_bits;
+        };
+        const std::size_t support_workers = parallel ? static_cast<std::size_t>(workers) : 1;
+        std::vector<SupportPart> parts(std::max<std::size_t>(1, std::min<std::size_t>(support_workers, static_cast<std::size_t>(nc))));
+        runSlices(parts.size(), static_cast<std::size_t>(nc), [&](std::size_t w, std::size_t xb, std::size_t xe) {
+          SupportPart& part = parts[w];
+          part.count.assign(static_cast<std::size_t>(K * gq), 0);
+          part.tree_support.assign(static_cast<std::size_t>(K), {});
+          part.tree_bits.assign(static_cast<std::size_t>(K), {});
+          std::vector<Word> ae(Wq), vv(Wq);
+          for (int x = static_cast<int>(xb); x < static_cast<int>(xe); ++x)
+            for (int i = comp.offsets[static_cast<std::size_t>(x)];
+                 i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
+              const int y = comp.arcs[static_cast<std::size_t>(i)].to;
+              if (y < x)
+                continue;
+              std::fill(ae.begin(), ae.end(), Word(0));
+              ts.xorAnnotation(comp.arcs[static_cast<std::size_t>(i)].edge, ae.data());
+              for (int t = 0; t < K; ++t) {
+                const Word* Pt = P[static_cast<std::size_t>(t)].data();
+                for (std::size_t w2 = 0; w2 < Wq; ++w2)
+                  vv[w2] = Pt[static_cast<std::size_t>(x) * Wq + w2] ^ Pt[static_cast<std::size_t>(y) * Wq + w2] ^ ae[w2];
+                bool nonzero = false;
+                for (std::size_t w2 = 0; w2 < Wq; ++w2)
+                  for (Word bits = vv[w2]; bits; bits &= bits - 1) {
+                    nonzero = true;
+                    ++part.count[static_cast<std::size_t>(t * gq) + w2 * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
+                  }
+                if (nonzero && K == 1) {
+                  // One tree: its representatives are the cocycles; no masks needed.
+                  part.support.emplace_back(x, y);
                 }
-              if (nonzero && K == 1) {
-                // One tree: its representatives are the cocycles; no masks needed.
-                support.emplace_back(x, y);
-                ++sdeg[static_cast<std::size_t>(x)];
-                ++sdeg[static_cast<std::size_t>(y)];
-              }
-              else if (nonzero) {
-                auto& tb = tree_bits[static_cast<std::size_t>(t)];
-                tree_support[static_cast<std::size_t>(t)].push_back({x, y, tb.size()});
-                tb.insert(tb.end(), v.begin(), v.end());
+                else if (nonzero) {
+                  auto& tb = part.tree_bits[static_cast<std::size_t>(t)];
+                  part.tree_support[static_cast<std::size_t>(t)].push_back({x, y, tb.size()});
+                  tb.insert(tb.end(), vv.begin(), vv.end());
+                }
               }
             }
+        });
+        for (SupportPart& part : parts) {
+          for (std::size_t q = 0; q < count.size(); ++q)
+            count[q] += part.count[q];
+          for (const auto& e : part.support) {
+            support.push_back(e);
+            ++sdeg[static_cast<std::size_t>(e.first)];
+            ++sdeg[static_cast<std::size_t>(e.second)];
           }
+          for (int t = 0; t < K; ++t) {
+            auto& tb = tree_bits[static_cast<std::size_t>(t)];
+            const std::size_t base_bits = tb.size();
+            for (SupportEdge se : part.tree_support[static_cast<std::size_t>(t)]) {
+              se.bits += base_bits;
+              tree_support[static_cast<std::size_t>(t)].push_back(se);
+            }
+            tb.insert(tb.end(), part.tree_bits[static_cast<std::size_t>(t)].begin(),
+                      part.tree_bits[static_cast<std::size_t>(t)].end());
+          }
+        }
+        parts.clear();
         // Each class j takes the tree whose support of bit j has the fewest edges; the
         // chosen cocycles (one per class, each cohomologous to bit j of a) are a basis of
         // the cocycles vanishing on A, so S = the union of their supports serves as above.
