@@ -1704,6 +1704,8 @@ computeShortestBasis(const LoopComplex& c,
       // extra trees and far cuts cost more than the few roots they would save.
       const bool many_trees = nc >= 1024;
       addTrees(many_trees && gq <= kFarClasses ? kTrees : 1);
+      if (debug)
+        std::fprintf(stderr, "  trees: %zu, search so far %.1f ms\n", P.size(), msSince(t1));
       int K = static_cast<int>(P.size());
       basis = greedyBasis(pool, Wq, gq);
       double L = basis.back().first.weight;
@@ -1984,6 +1986,8 @@ computeShortestBasis(const LoopComplex& c,
                   std::min(skip_bound[static_cast<std::size_t>(r)], lbj[static_cast<std::size_t>(r)]);
           }
         }
+        if (debug)
+          std::fprintf(stderr, "    supports and far cuts: search so far %.1f ms\n", msSince(t1));
         double radius = rho;
         // Lower bounds on the shortest closed walk with a non-zero class through each
         // vertex: a walk through q of length s, with a detour to root r and back, is one
