@@ -880,6 +880,7 @@ TEST(LoopSliceVolume, ExtentLimitSkipsHullsWithoutChangingDecisions)
     EndEffector hand;
     ASSERT_TRUE(endEffectorPreset(name, hand));
     std::vector<GraspFrame> acc[2], rej[2];
+    std::vector<LoopVolume> vols[2];
     std::size_t skipped = 0;
     for (int limited = 0; limited < 2; ++limited) {
       LoopSliceVolume<pcl::PointXYZ> slicer;
@@ -892,12 +893,20 @@ TEST(LoopSliceVolume, ExtentLimitSkipsHullsWithoutChangingDecisions)
         slicer.setExtentLimit(hand.phi);
       std::vector<LoopVolume> volumes;
       ASSERT_TRUE(slicer.compute(volumes));
-      for (const auto& v : volumes)
+      for (std::size_t i = 0; i < volumes.size(); ++i) {
+        const auto& v = volumes[i];
         if (v.hull_skipped) {
           ++skipped;
           EXPECT_GT(v.extent, hand.phi);
           EXPECT_TRUE(v.hull_vertices.empty());
+          // A lower bound of the hull's diameter (computed without the limit).
+          ASSERT_LT(i, vols[0].size());
+          EXPECT_FALSE(vols[0][i].hull_skipped);
+          EXPECT_LE(v.extent, vols[0][i].extent + 1e-12) << name << " volume " << i;
+          EXPECT_EQ(v.slice_indices, vols[0][i].slice_indices);
         }
+      }
+      vols[limited] = volumes;
       GraspFrameEstimator<pcl::PointXYZ> est;
       est.setInputLoops(loops);
       est.setInputVolumes(volumes);

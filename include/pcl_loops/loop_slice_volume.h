@@ -68,8 +68,9 @@ struct LoopVolume
    *  it towards a slab point outside the ball, so the real component is larger. */
   bool truncated = false;
   /** \brief The hull was not computed: the component is already known to be wider than
-   *  the extent limit (setExtentLimit); extent is then a lower bound (the distance from P's
-   *  vertex to the farthest point of the component) and center the points' mean. */
+   *  the extent limit (setExtentLimit); extent is then a lower bound (the largest distance
+   *  from P's vertex to a point of the component, or between two of its points extreme
+   *  along 21 fixed directions) and center the points' mean. */
   bool hull_skipped = false;
   /** \brief A lower bound of the real (untruncated) extent: extent when not truncated;
    *  otherwise the largest distance from a slab point just outside the ball (joined

@@ -381,6 +381,53 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
         lb = std::max(lb, (x - ps).norm());
         mean += x;
       }
+      if (!(lb > extent_limit_) && comp_positions.size() > 8) {
+        // Points extreme along 13 fixed directions (axes, face and body diagonals) and
+        // 8 in the slab plane: the largest distance between two of them is also a lower
+        // bound of the diameter, within a fraction of a percent of it for the rings and
+        // plates that slabs cut from walls.
+        Eigen::Vector3d u = vol.tangent.unitOrthogonal();
+        Eigen::Vector3d w2 = vol.tangent.cross(u);
+        std::array<Eigen::Vector3d, 21> dirs;
+        int nd = 0;
+        for (int a = -1; a <= 1; ++a)
+          for (int b = -1; b <= 1; ++b)
+            for (int c = -1; c <= 1; ++c) {
+              // one of each pair +-(a, b, c): the first non-zero component positive
+              const int first = a != 0 ? a : b != 0 ? b : c;
+              if (first > 0)
+                dirs[static_cast<std::size_t>(nd++)] = Eigen::Vector3d(a, b, c).normalized();
+            }
+        for (int k = 0; k < 8; ++k) {
+          const double t = 3.14159265358979323846 * k / 8.0;
+          dirs[static_cast<std::size_t>(nd++)] = std::cos(t) * u + std::sin(t) * w2;
+        }
+        std::array<double, 21> lo, hi;
+        std::array<int, 21> ilo{}, ihi{};
+        lo.fill(std::numeric_limits<double>::infinity());
+        hi.fill(-std::numeric_limits<double>::infinity());
+        for (std::size_t i = 0; i < comp_positions.size(); ++i)
+          for (int k = 0; k < nd; ++k) {
+            const double d = dirs[static_cast<std::size_t>(k)].dot(comp_positions[i]);
+            if (d < lo[static_cast<std::size_t>(k)]) {
+              lo[static_cast<std::size_t>(k)] = d;
+              ilo[static_cast<std::size_t>(k)] = static_cast<int>(i);
+            }
+            if (d > hi[static_cast<std::size_t>(k)]) {
+              hi[static_cast<std::size_t>(k)] = d;
+              ihi[static_cast<std::size_t>(k)] = static_cast<int>(i);
+            }
+          }
+        std::vector<int> ext;
+        for (int k = 0; k < nd; ++k) {
+          ext.push_back(ilo[static_cast<std::size_t>(k)]);
+          ext.push_back(ihi[static_cast<std::size_t>(k)]);
+        }
+        for (std::size_t a = 0; a < ext.size(); ++a)
+          for (std::size_t b = a + 1; b < ext.size(); ++b)
+            lb = std::max(lb, (comp_positions[static_cast<std::size_t>(ext[a])] -
+                               comp_positions[static_cast<std::size_t>(ext[b])]).norm());
+      }
       if (lb > extent_limit_) {
         vol.hull_skipped = true;
         vol.hull_dimension = -1;
