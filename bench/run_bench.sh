@@ -3,7 +3,9 @@
 # peak memory is its own), and appends JSON lines to $OUT (bench/results/loops.jsonl).
 #   BUILD_DIR (default build), MUG (default ../shared/data/ycb/025_mug.ply),
 #   SIZES (default "4000 50000 300000"), TIMEOUT per run in seconds (default 900),
-#   PIPELINE (default 1; empty: skip the whole-pipeline row per size).
+#   PIPELINE (default 1; empty: skip the whole-pipeline row per size),
+#   REPEAT (default 1): every configuration this many times (summarize.py takes the
+#   fastest run of each).
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -12,6 +14,7 @@ MUG="${MUG:-../shared/data/ycb/025_mug.ply}"
 SIZES="${SIZES:-4000 50000 300000}"
 TIMEOUT="${TIMEOUT:-900}"
 OUT="${OUT:-bench/results/loops.jsonl}"
+REPEAT="${REPEAT:-1}"
 mkdir -p bench/results
 run() {
   local line
@@ -21,6 +24,7 @@ run() {
     echo "{\"args\":\"$*\",\"status\":\"timeout or failure after ${TIMEOUT}s\"}" | tee -a "$OUT"
   fi
 }
+for rep in $(seq 1 "$REPEAT"); do
 for n in $SIZES; do
   if [ -n "${PIPELINE-1}" ]; then
     run --shape mug --mesh "$MUG" --points "$n" --factor 8 --hand franka_panda --min-loop-diameter 0.03
@@ -35,4 +39,5 @@ for n in $SIZES; do
       fi
     done
   done
+done
 done

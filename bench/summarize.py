@@ -12,12 +12,27 @@ if len(sys.argv) > 2:
             r = json.loads(l)
             if "status" not in r and r.get("mode") == "exact":
                 before[(r["shape"], r["points"], r.get("factor", 0))] = r
-# Last measurement wins for a configuration.
+# A configuration measured several times (run_bench.sh with REPEAT > 1): the fastest run
+# wins (by Delaunay + loop stage, the whole pipeline, or the triangulation), so that a
+# run slowed by the machine's other load does not stand for the code; the repeats must
+# agree on the basis.
+def cost(r):
+    if r["mode"] == "pipeline":
+        return r["pipeline_ms"]
+    if r["mode"] == "cgal_only":
+        return r["triangulation_ms"]
+    return r["delaunay_stage_ms"] + r["loop_stage_ms"]
+
 cfg = {}
 for r in rows:
     if "status" in r:
         continue
-    cfg[(r["shape"], r["points"], r.get("factor", 0), r["mode"])] = r
+    key = (r["shape"], r["points"], r.get("factor", 0), r["mode"])
+    old = cfg.get(key)
+    if old is not None and "basis_length" in r and abs(old["basis_length"] - r["basis_length"]) > 1e-9 * max(1.0, r["basis_length"]):
+        raise SystemExit(f"repeated runs of {key} disagree on the basis length")
+    if old is None or cost(r) < cost(old):
+        cfg[key] = r
 timeouts = [r for r in rows if "status" in r]
 
 def f(x, nd=0):
