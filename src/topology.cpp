@@ -618,10 +618,14 @@ public:
 
   /** Grows the tree of \a root up to \a radius (inclusive), offering every non-tree edge
    *  between settled vertices with a non-zero class to \a pool. \a radius may shrink
-   *  while running through \a current_radius (nullptr: fixed). Returns settled count. */
+   *  while running through \a current_radius (nullptr: fixed). Without a pool, \a cap
+   *  (optional, per vertex) stops the tree where it is no shorter than cap: the tree then
+   *  covers exactly the vertices closer to the root than cap, with their distances (every
+   *  vertex on a shortest path to such a vertex is one too when cap is 1-Lipschitz, as a
+   *  distance to a vertex set is). Returns settled count. */
   std::size_t
   run(int root, double radius, CandidatePool* pool, const double* current_radius,
-      std::size_t* candidates, const PrunePotential* prune = nullptr)
+      std::size_t* candidates, const PrunePotential* prune = nullptr, const double* cap = nullptr)
   {
     reset();
     best_weight_ = kInf;
@@ -654,7 +658,7 @@ public:
           if (slot_[ws] >= 0)
             continue;
           const double nd = dv0 + c_.arcs[static_cast<std::size_t>(i)].len;
-          if (nd > lim || !(nd < dist_[ws]))
+          if (nd > lim || !(nd < dist_[ws]) || (cap && !(nd < cap[ws])))
             continue;
           if (dist_[ws] == kInf)
             touched_.push_back(w);
@@ -1658,9 +1662,11 @@ computeShortestBasis(const LoopComplex& c,
           if (!tree_roots.empty()) {
             // The farthest vertex from the roots so far (their plain trees folded in
             // only now, when another root is wanted).
+            // Each root's tree only grows over the vertices it brings closer (its Voronoi
+            // cell), so the k-th costs about 1/k of a full tree; mind is the same.
             for (std::size_t i = folded; i < tree_roots.size(); ++i) {
-              ts.run(tree_roots[i], kInf, nullptr, nullptr, nullptr);
-              for (int x = 0; x < nc; ++x)
+              ts.run(tree_roots[i], kInf, nullptr, nullptr, nullptr, nullptr, i == 0 ? nullptr : mind.data());
+              for (int x : ts.settledOrder())
                 mind[static_cast<std::size_t>(x)] = std::min(mind[static_cast<std::size_t>(x)], ts.dist(x));
             }
             folded = tree_roots.size();
