@@ -711,21 +711,19 @@ public:
           continue;
         }
         const double nd = dv + c_.arcs[static_cast<std::size_t>(i)].len;
-        if (nd > lim)
-          continue; // never settled in this run
+        if (nd > lim || !(nd < dist_[ws]))
+          continue; // never settled in this run, or not shorter
         // Outside the corridor: no walk through w that this root is needed for is
         // within 2 lim (and none of the tree paths to such walks passes w: the bound
         // only grows along shortest paths, h being 1-Lipschitz).
         if (prune && nd + (*prune)(w) > 2 * lim)
           continue;
-        if (nd < dist_[ws]) {
-          if (dist_[ws] == kInf)
-            touched_.push_back(w);
-          dist_[ws] = nd;
-          parent_[ws] = v;
-          parent_edge_[ws] = e;
-          heap_.push(nd, w);
-        }
+        if (dist_[ws] == kInf)
+          touched_.push_back(w);
+        dist_[ws] = nd;
+        parent_[ws] = v;
+        parent_edge_[ws] = e;
+        heap_.push(nd, w);
       }
     }
     return settled;
