@@ -1659,9 +1659,9 @@ computeShortestBasis(const LoopComplex& c,
         while (static_cast<int>(tree_roots.size()) < upto) {
           if (!tree_roots.empty()) {
             // The farthest vertex from the roots so far (their plain trees folded in
-            // only now, when another root is wanted).
-            // Each root's tree only grows over the vertices it brings closer (its Voronoi
-            // cell), so the k-th costs about 1/k of a full tree; mind is the same.
+            // only now, when another root is wanted). Each root's tree only grows over
+            // the vertices it brings closer (its Voronoi cell), so the k-th costs about
+            // 1/k of a full tree; mind is the same as with full trees.
             for (std::size_t i = folded; i < tree_roots.size(); ++i) {
               ts.run(tree_roots[i], kInf, nullptr, nullptr, nullptr, nullptr, i == 0 ? nullptr : mind.data());
               for (int x : ts.settledOrder())
@@ -1728,7 +1728,6 @@ computeShortestBasis(const LoopComplex& c,
       //    the greedy continues exactly, with far fewer bits.
       // (The sparse level, when it ran, certified up to 2 rho0 already.)
       double rho = std::min(sparse_certified > 0 ? sparse_certified : phase1_radius, L / 2);
-      std::vector<Word> v(Wq);
       std::vector<int> sdeg(static_cast<std::size_t>(nc), 0);
       std::vector<char> chosen(static_cast<std::size_t>(nc), 0);
       std::vector<std::pair<int, int>> support;
@@ -1776,124 +1775,123 @@ computeShortestBasis(const LoopComplex& c,
         // the trees and the class space: a level that certified nothing (no projection)
         // and added no tree reuses them; only the far-cut bounds (radius rho) are new.
         if (supports_valid_for_K != K) {
-        supports_valid_for_K = K;
-        support.clear();
-        std::fill(sdeg.begin(), sdeg.end(), 0);
-        v.assign(Wq, 0);
-        // Supports of every tree's representatives: (x, y, a'_t(x y)) for a'_t != 0.
-        tree_support.assign(static_cast<std::size_t>(K), {});
-        tree_bits.assign(static_cast<std::size_t>(K), {});
-        std::vector<std::size_t> count(static_cast<std::size_t>(K * gq), 0);
-        // One pass over the edges (each annotation read once), every tree inside; slices
-        // of the vertices on the workers, concatenated in vertex order.
-        struct SupportPart
-        {
-          std::vector<std::size_t> count;
-          std::vector<std::pair<int, int>> support; // K == 1
-          std::vector<std::vector<SupportEdge>> tree_support;
-          std::vector<std::vector<Word>> tree_bits;
-        };
-        const std::size_t support_workers = parallel ? static_cast<std::size_t>(workers) : 1;
-        std::vector<SupportPart> parts(std::max<std::size_t>(1, std::min<std::size_t>(support_workers, static_cast<std::size_t>(nc))));
-        runSlices(parts.size(), static_cast<std::size_t>(nc), [&](std::size_t w, std::size_t xb, std::size_t xe) {
-          SupportPart& part = parts[w];
-          part.count.assign(static_cast<std::size_t>(K * gq), 0);
-          part.tree_support.assign(static_cast<std::size_t>(K), {});
-          part.tree_bits.assign(static_cast<std::size_t>(K), {});
-          std::vector<Word> ae(Wq), vv(Wq);
-          for (int x = static_cast<int>(xb); x < static_cast<int>(xe); ++x)
-            for (int i = comp.offsets[static_cast<std::size_t>(x)];
-                 i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
-              const int y = comp.arcs[static_cast<std::size_t>(i)].to;
-              if (y < x)
-                continue;
-              std::fill(ae.begin(), ae.end(), Word(0));
-              ts.xorAnnotation(comp.arcs[static_cast<std::size_t>(i)].edge, ae.data());
-              for (int t = 0; t < K; ++t) {
-                const Word* Pt = P[static_cast<std::size_t>(t)].data();
-                for (std::size_t w2 = 0; w2 < Wq; ++w2)
-                  vv[w2] = Pt[static_cast<std::size_t>(x) * Wq + w2] ^ Pt[static_cast<std::size_t>(y) * Wq + w2] ^ ae[w2];
-                bool nonzero = false;
-                for (std::size_t w2 = 0; w2 < Wq; ++w2)
-                  for (Word bits = vv[w2]; bits; bits &= bits - 1) {
-                    nonzero = true;
-                    ++part.count[static_cast<std::size_t>(t * gq) + w2 * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
+          supports_valid_for_K = K;
+          support.clear();
+          std::fill(sdeg.begin(), sdeg.end(), 0);
+          // Supports of every tree's representatives: (x, y, a'_t(x y)) for a'_t != 0.
+          tree_support.assign(static_cast<std::size_t>(K), {});
+          tree_bits.assign(static_cast<std::size_t>(K), {});
+          std::vector<std::size_t> count(static_cast<std::size_t>(K * gq), 0);
+          // One pass over the edges (each annotation read once), every tree inside; slices
+          // of the vertices on the workers, concatenated in vertex order.
+          struct SupportPart
+          {
+            std::vector<std::size_t> count;
+            std::vector<std::pair<int, int>> support; // K == 1
+            std::vector<std::vector<SupportEdge>> tree_support;
+            std::vector<std::vector<Word>> tree_bits;
+          };
+          const std::size_t support_workers = parallel ? static_cast<std::size_t>(workers) : 1;
+          std::vector<SupportPart> parts(std::max<std::size_t>(1, std::min<std::size_t>(support_workers, static_cast<std::size_t>(nc))));
+          runSlices(parts.size(), static_cast<std::size_t>(nc), [&](std::size_t w, std::size_t xb, std::size_t xe) {
+            SupportPart& part = parts[w];
+            part.count.assign(static_cast<std::size_t>(K * gq), 0);
+            part.tree_support.assign(static_cast<std::size_t>(K), {});
+            part.tree_bits.assign(static_cast<std::size_t>(K), {});
+            std::vector<Word> ae(Wq), vv(Wq);
+            for (int x = static_cast<int>(xb); x < static_cast<int>(xe); ++x)
+              for (int i = comp.offsets[static_cast<std::size_t>(x)];
+                   i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
+                const int y = comp.arcs[static_cast<std::size_t>(i)].to;
+                if (y < x)
+                  continue;
+                std::fill(ae.begin(), ae.end(), Word(0));
+                ts.xorAnnotation(comp.arcs[static_cast<std::size_t>(i)].edge, ae.data());
+                for (int t = 0; t < K; ++t) {
+                  const Word* Pt = P[static_cast<std::size_t>(t)].data();
+                  for (std::size_t w2 = 0; w2 < Wq; ++w2)
+                    vv[w2] = Pt[static_cast<std::size_t>(x) * Wq + w2] ^ Pt[static_cast<std::size_t>(y) * Wq + w2] ^ ae[w2];
+                  bool nonzero = false;
+                  for (std::size_t w2 = 0; w2 < Wq; ++w2)
+                    for (Word bits = vv[w2]; bits; bits &= bits - 1) {
+                      nonzero = true;
+                      ++part.count[static_cast<std::size_t>(t * gq) + w2 * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
+                    }
+                  if (nonzero && K == 1) {
+                    // One tree: its representatives are the cocycles; no masks needed.
+                    part.support.emplace_back(x, y);
                   }
-                if (nonzero && K == 1) {
-                  // One tree: its representatives are the cocycles; no masks needed.
-                  part.support.emplace_back(x, y);
-                }
-                else if (nonzero) {
-                  auto& tb = part.tree_bits[static_cast<std::size_t>(t)];
-                  part.tree_support[static_cast<std::size_t>(t)].push_back({x, y, tb.size()});
-                  tb.insert(tb.end(), vv.begin(), vv.end());
+                  else if (nonzero) {
+                    auto& tb = part.tree_bits[static_cast<std::size_t>(t)];
+                    part.tree_support[static_cast<std::size_t>(t)].push_back({x, y, tb.size()});
+                    tb.insert(tb.end(), vv.begin(), vv.end());
+                  }
                 }
               }
+          });
+          for (SupportPart& part : parts) {
+            for (std::size_t q = 0; q < count.size(); ++q)
+              count[q] += part.count[q];
+            for (const auto& e : part.support) {
+              support.push_back(e);
+              ++sdeg[static_cast<std::size_t>(e.first)];
+              ++sdeg[static_cast<std::size_t>(e.second)];
             }
-        });
-        for (SupportPart& part : parts) {
-          for (std::size_t q = 0; q < count.size(); ++q)
-            count[q] += part.count[q];
-          for (const auto& e : part.support) {
-            support.push_back(e);
-            ++sdeg[static_cast<std::size_t>(e.first)];
-            ++sdeg[static_cast<std::size_t>(e.second)];
-          }
-          for (int t = 0; t < K; ++t) {
-            auto& tb = tree_bits[static_cast<std::size_t>(t)];
-            const std::size_t base_bits = tb.size();
-            for (SupportEdge se : part.tree_support[static_cast<std::size_t>(t)]) {
-              se.bits += base_bits;
-              tree_support[static_cast<std::size_t>(t)].push_back(se);
+            for (int t = 0; t < K; ++t) {
+              auto& tb = tree_bits[static_cast<std::size_t>(t)];
+              const std::size_t base_bits = tb.size();
+              for (SupportEdge se : part.tree_support[static_cast<std::size_t>(t)]) {
+                se.bits += base_bits;
+                tree_support[static_cast<std::size_t>(t)].push_back(se);
+              }
+              tb.insert(tb.end(), part.tree_bits[static_cast<std::size_t>(t)].begin(),
+                        part.tree_bits[static_cast<std::size_t>(t)].end());
             }
-            tb.insert(tb.end(), part.tree_bits[static_cast<std::size_t>(t)].begin(),
-                      part.tree_bits[static_cast<std::size_t>(t)].end());
           }
-        }
-        parts.clear();
-        // Each class j takes the tree whose support of bit j has the fewest edges; the
-        // chosen cocycles (one per class, each cohomologous to bit j of a) are a basis of
-        // the cocycles vanishing on A, so S = the union of their supports serves as above.
-        pick.assign(static_cast<std::size_t>(gq), 0);
-        std::vector<std::vector<Word>> take(static_cast<std::size_t>(K), std::vector<Word>(Wq, 0));
-        for (int j = 0; j < gq; ++j) {
-          for (int t = 1; t < K; ++t)
-            if (count[static_cast<std::size_t>(t * gq + j)] <
-                count[static_cast<std::size_t>(pick[static_cast<std::size_t>(j)] * gq + j)])
-              pick[static_cast<std::size_t>(j)] = t;
-          take[static_cast<std::size_t>(pick[static_cast<std::size_t>(j)])][static_cast<std::size_t>(j) >> 6] |=
-              Word(1) << (j & 63);
-        }
-        std::vector<std::pair<std::pair<int, int>, std::vector<Word>>> chosen_edges;
-        for (int t = 0; t < K && K > 1; ++t)
-          for (const SupportEdge& se : tree_support[static_cast<std::size_t>(t)]) {
-            std::vector<Word> m(Wq);
-            bool any = false;
-            for (std::size_t w = 0; w < Wq; ++w) {
-              m[w] = tree_bits[static_cast<std::size_t>(t)][se.bits + w] & take[static_cast<std::size_t>(t)][w];
-              any |= m[w] != 0;
+          parts.clear();
+          // Each class j takes the tree whose support of bit j has the fewest edges; the
+          // chosen cocycles (one per class, each cohomologous to bit j of a) are a basis of
+          // the cocycles vanishing on A, so S = the union of their supports serves as above.
+          pick.assign(static_cast<std::size_t>(gq), 0);
+          std::vector<std::vector<Word>> take(static_cast<std::size_t>(K), std::vector<Word>(Wq, 0));
+          for (int j = 0; j < gq; ++j) {
+            for (int t = 1; t < K; ++t)
+              if (count[static_cast<std::size_t>(t * gq + j)] <
+                  count[static_cast<std::size_t>(pick[static_cast<std::size_t>(j)] * gq + j)])
+                pick[static_cast<std::size_t>(j)] = t;
+            take[static_cast<std::size_t>(pick[static_cast<std::size_t>(j)])][static_cast<std::size_t>(j) >> 6] |=
+                Word(1) << (j & 63);
+          }
+          std::vector<std::pair<std::pair<int, int>, std::vector<Word>>> chosen_edges;
+          for (int t = 0; t < K && K > 1; ++t)
+            for (const SupportEdge& se : tree_support[static_cast<std::size_t>(t)]) {
+              std::vector<Word> m(Wq);
+              bool any = false;
+              for (std::size_t w = 0; w < Wq; ++w) {
+                m[w] = tree_bits[static_cast<std::size_t>(t)][se.bits + w] & take[static_cast<std::size_t>(t)][w];
+                any |= m[w] != 0;
+              }
+              if (any)
+                chosen_edges.push_back({{se.x, se.y}, std::move(m)});
             }
-            if (any)
-              chosen_edges.push_back({{se.x, se.y}, std::move(m)});
+          std::sort(chosen_edges.begin(), chosen_edges.end(),
+                    [](const auto& p, const auto& q) { return p.first < q.first; });
+          support_mask.clear();
+          for (auto& ce : chosen_edges) {
+            if (!support.empty() && support.back() == ce.first) {
+              for (std::size_t w = 0; w < Wq; ++w)
+                support_mask.back()[w] |= ce.second[w];
+              continue;
+            }
+            support.push_back(ce.first);
+            support_mask.push_back(std::move(ce.second));
+            ++sdeg[static_cast<std::size_t>(ce.first.first)];
+            ++sdeg[static_cast<std::size_t>(ce.first.second)];
           }
-        std::sort(chosen_edges.begin(), chosen_edges.end(),
-                  [](const auto& p, const auto& q) { return p.first < q.first; });
-        support_mask.clear();
-        for (auto& ce : chosen_edges) {
-          if (!support.empty() && support.back() == ce.first) {
-            for (std::size_t w = 0; w < Wq; ++w)
-              support_mask.back()[w] |= ce.second[w];
-            continue;
-          }
-          support.push_back(ce.first);
-          support_mask.push_back(std::move(ce.second));
-          ++sdeg[static_cast<std::size_t>(ce.first.first)];
-          ++sdeg[static_cast<std::size_t>(ce.first.second)];
-        }
-        // One end per support edge: a greedy vertex cover (repeatedly the vertex that
-        // covers most uncovered support edges). Both ends of an edge lie on every cycle
-        // through it, so either end serves as its root.
-        roots = vertexCover(support, sdeg, chosen);
+          // One end per support edge: a greedy vertex cover (repeatedly the vertex that
+          // covers most uncovered support edges). Both ends of an edge lie on every cycle
+          // through it, so either end serves as its root.
+          roots = vertexCover(support, sdeg, chosen);
         }
         // Far-cut bounds. A closed walk with bit j contains an edge of the support of
         // bit j of every tree's representative, so through root r it is at least
