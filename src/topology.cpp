@@ -584,20 +584,27 @@ private:
  *  ends of that representative's support of bit j (a walk with bit j meets it). */
 struct PrunePotential
 {
-  std::vector<const float*> dist;   // D_j^t arrays
-  std::vector<double> at_root;      // D_j^t(r)
-  std::vector<std::size_t> group_end; // terms of class group g end here
+  // One group per class j: D_j^t for its far representatives t interleaved per vertex
+  // (stride values at x * stride, one cache line where separate arrays took one each).
+  struct Group
+  {
+    const float* values;
+    std::size_t stride;
+    std::size_t at_begin; // D_j^t(r) in at_root[at_begin, at_begin + stride)
+  };
+  std::vector<Group> groups;
+  std::vector<double> at_root; // D_j^t(r)
   double
   operator()(int x) const
   {
     double h = kInf;
-    std::size_t b = 0;
-    for (std::size_t e : group_end) {
+    for (const Group& g : groups) {
+      const float* v = g.values + static_cast<std::size_t>(x) * g.stride;
+      const double* a = at_root.data() + g.at_begin;
       double m = 0;
-      for (std::size_t k = b; k < e; ++k)
-        m = std::max(m, static_cast<double>(dist[k][x]) + at_root[k]);
+      for (std::size_t k = 0; k < g.stride; ++k)
+        m = std::max(m, static_cast<double>(v[k]) + a[k]);
       h = std::min(h, m);
-      b = e;
     }
     return h;
   }
@@ -1744,8 +1751,10 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<double> lower_next(static_cast<std::size_t>(nc), 0.0);
       std::vector<double> skip_bound(static_cast<std::size_t>(nc), 0.0);
       std::vector<Word> J;                          // classes each root stands for
-      std::vector<std::vector<float>> far_dist;     // D_j^t (corridor potentials)
-      std::vector<std::vector<std::size_t>> far_of_class;
+      // Corridor potentials per class j: D_j^t(x) of its far representatives t,
+      // interleaved (far_dist[j][x * far_stride[j] + k]).
+      std::vector<std::vector<float>> far_dist;
+      std::vector<std::size_t> far_stride;
       MultiSourceSearch ms(comp);
       std::vector<std::unique_ptr<MultiSourceSearch>> far_searches; // workers 1.. (lazily)
       std::vector<int> block;
@@ -1900,8 +1909,8 @@ computeShortestBasis(const LoopComplex& c,
         // walk through r that this level needs r for is longer than 2 radius.
         std::fill(skip_bound.begin(), skip_bound.end(), 0.0);
         J.assign(K > 1 ? static_cast<std::size_t>(nc) * Wq : 0, 0);
-        far_dist.clear();
-        far_of_class.assign(static_cast<std::size_t>(gq), {});
+        far_dist.assign(static_cast<std::size_t>(gq), {});
+        far_stride.assign(static_cast<std::size_t>(gq), 0);
         const bool corridors = K > 1 && gq <= 8;
         if (K > 1 && gq <= kFarClasses) {
           for (int r : roots)
@@ -1975,13 +1984,21 @@ computeShortestBasis(const LoopComplex& c,
             const auto& rj = roots_of[static_cast<std::size_t>(j)];
             for (int r : rj)
               lbj[static_cast<std::size_t>(r)] = 0.0;
-            for (; q < tasks.size() && tasks[q].j == j; ++q) {
+            const std::size_t q0 = q;
+            for (; q < tasks.size() && tasks[q].j == j; ++q)
               for (std::size_t i = 0; i < rj.size(); ++i)
                 lbj[static_cast<std::size_t>(rj[i])] = std::max(lbj[static_cast<std::size_t>(rj[i])], tasks[q].lb[i]);
-              if (corridors) {
-                far_of_class[static_cast<std::size_t>(j)].push_back(far_dist.size());
-                far_dist.push_back(std::move(tasks[q].f));
+            if (corridors) {
+              const std::size_t cnt = q - q0;
+              std::vector<float>& fj = far_dist[static_cast<std::size_t>(j)];
+              fj.resize(static_cast<std::size_t>(nc) * cnt);
+              for (std::size_t k = 0; k < cnt; ++k) {
+                std::vector<float>& f = tasks[q0 + k].f;
+                for (std::size_t x = 0; x < static_cast<std::size_t>(nc); ++x)
+                  fj[x * cnt + k] = f[x];
+                f = std::vector<float>();
               }
+              far_stride[static_cast<std::size_t>(j)] = cnt;
             }
             for (int r : rj)
               skip_bound[static_cast<std::size_t>(r)] =
@@ -2024,23 +2041,23 @@ computeShortestBasis(const LoopComplex& c,
             for (std::size_t i = b; i < e; ++i) {
               const int r = block[i];
               // The corridor of r: classes J(r), each with its far representatives.
-              pot.dist.clear();
+              pot.groups.clear();
               pot.at_root.clear();
-              pot.group_end.clear();
               bool all_classes = true;
+              bool empty_group = false;
               for (int j = 0; j < gq && corridors; ++j) {
                 const bool in = (J[static_cast<std::size_t>(r) * Wq + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1;
                 all_classes &= in;
-                if (!in || far_of_class.empty())
+                if (!in)
                   continue;
-                for (std::size_t a : far_of_class[static_cast<std::size_t>(j)]) {
-                  pot.dist.push_back(far_dist[a].data());
-                  pot.at_root.push_back(static_cast<double>(far_dist[a][static_cast<std::size_t>(r)]));
-                }
-                pot.group_end.push_back(pot.dist.size());
+                const std::size_t cnt = far_stride[static_cast<std::size_t>(j)];
+                const float* fj = far_dist[static_cast<std::size_t>(j)].data();
+                empty_group |= cnt == 0;
+                pot.groups.push_back({fj, cnt, pot.at_root.size()});
+                for (std::size_t k = 0; k < cnt; ++k)
+                  pot.at_root.push_back(static_cast<double>(fj[static_cast<std::size_t>(r) * cnt + k]));
               }
-              const bool use_pot = !pot.group_end.empty() && pot.group_end.front() > 0 &&
-                                   std::adjacent_find(pot.group_end.begin(), pot.group_end.end()) == pot.group_end.end();
+              const bool use_pot = !pot.groups.empty() && !empty_group;
               settled_t[t] += tt.run(r, kInf, &lpools[t], &block_radius, &cand_t[t], use_pot ? &pot : nullptr);
               // With a corridor, the lightest candidate is the shortest walk through r
               // only when r stands for every class.
