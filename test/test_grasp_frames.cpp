@@ -207,6 +207,44 @@ TEST(HullGeometry, AllDimensions)
 
 // ------------------------------------------------------------------ torus
 
+/** The slab component written plainly: the K_d vertices joined to \a seed by edges
+ *  whose both ends lie in the slab |(x - P).T| <= half and the ball |x - P| <= radius,
+ *  then every input point of those vertices, in increasing index order. */
+std::vector<int>
+referenceSlice(const LoopComplex& c, int seed, const Eigen::Vector3d& P, const Eigen::Vector3d& T,
+               double half, double radius)
+{
+  const std::size_t n = c.positions.size();
+  auto inside = [&](int v) {
+    const Eigen::Vector3d x = vertexPos(c, v);
+    return std::abs((x - P).dot(T)) <= half && (x - P).norm() <= radius;
+  };
+  std::vector<std::vector<int>> adj(n);
+  for (const LoopComplex::Edge& e : c.edges) {
+    adj[static_cast<std::size_t>(e.u)].push_back(e.v);
+    adj[static_cast<std::size_t>(e.v)].push_back(e.u);
+  }
+  std::vector<char> in(n, 0);
+  std::vector<int> stack{seed};
+  in[static_cast<std::size_t>(seed)] = 1;
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    for (int w : adj[static_cast<std::size_t>(v)])
+      if (!in[static_cast<std::size_t>(w)] && inside(w)) {
+        in[static_cast<std::size_t>(w)] = 1;
+        stack.push_back(w);
+      }
+  }
+  std::vector<int> out;
+  for (std::size_t i = 0; i < c.point_to_vertex.size(); ++i) {
+    const int v = c.point_to_vertex[i];
+    if (v >= 0 && in[static_cast<std::size_t>(v)])
+      out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
 TEST(LoopSliceVolume, TorusSlicesAreLocalAndContainP)
 {
   auto cloud = toCloud(test::sampleTorus(kTorusR, kTorusr, 4000, 1));
@@ -251,6 +289,9 @@ TEST(LoopSliceVolume, TorusSlicesAreLocalAndContainP)
       EXPECT_GT(v.extent_lower_bound, radius); // P is a loop vertex of the component
     }
     EXPECT_EQ(v.toPointIndices().indices, v.slice_indices);
+    EXPECT_EQ(v.slice_indices,
+              referenceSlice(*s.complex, loop.vertices[static_cast<std::size_t>(v.loop_vertex)], v.point,
+                             v.tangent, lambda / 2, radius));
   }
   // The meridian's slab cuts a band around the whole torus: the ball truncates it.
   EXPECT_GT(truncated, 0);
@@ -881,7 +922,7 @@ TEST(LoopSliceVolume, ExtentLimitSkipsHullsWithoutChangingDecisions)
     ASSERT_TRUE(endEffectorPreset(name, hand));
     std::vector<GraspFrame> acc[2], rej[2];
     std::vector<LoopVolume> vols[2];
-    std::size_t skipped = 0;
+    std::size_t skipped = 0, stopped = 0;
     for (int limited = 0; limited < 2; ++limited) {
       LoopSliceVolume<pcl::PointXYZ> slicer;
       slicer.setInputCloud(cloud);
@@ -903,7 +944,26 @@ TEST(LoopSliceVolume, ExtentLimitSkipsHullsWithoutChangingDecisions)
           ASSERT_LT(i, vols[0].size());
           EXPECT_FALSE(vols[0][i].hull_skipped);
           EXPECT_LE(v.extent, vols[0][i].extent + 1e-12) << name << " volume " << i;
+          if (v.stopped_early) {
+            // The part grown: P's side of the component, a proper subset of it.
+            ++stopped;
+            EXPECT_FALSE(v.truncated);
+            ASSERT_FALSE(v.slice_indices.empty());
+            EXPECT_LT(v.slice_indices.size(), vols[0][i].slice_indices.size());
+            EXPECT_TRUE(std::includes(vols[0][i].slice_indices.begin(), vols[0][i].slice_indices.end(),
+                                      v.slice_indices.begin(), v.slice_indices.end()))
+                << name << " volume " << i;
+          }
+          else
+            EXPECT_EQ(v.slice_indices, vols[0][i].slice_indices);
+        }
+        else if (limited) {
+          // Within the limit: the same volume as without one.
+          ASSERT_LT(i, vols[0].size());
+          EXPECT_FALSE(v.stopped_early);
           EXPECT_EQ(v.slice_indices, vols[0][i].slice_indices);
+          EXPECT_EQ(v.extent, vols[0][i].extent);
+          EXPECT_EQ(v.truncated, vols[0][i].truncated);
         }
       }
       vols[limited] = volumes;
@@ -920,7 +980,9 @@ TEST(LoopSliceVolume, ExtentLimitSkipsHullsWithoutChangingDecisions)
       EXPECT_EQ(acc[0][i].volume, acc[1][i].volume);
       EXPECT_LT((acc[0][i].position - acc[1][i].position).norm(), 1e-12);
     }
-    if (std::string(name) == "icub")
+    if (std::string(name) == "icub") {
       EXPECT_GT(skipped, 0u) << "the iCub rejects wide slices: their hulls are skipped";
+      EXPECT_GT(stopped, 0u) << "and the widest stop growing before their end";
+    }
   }
 }

@@ -72,6 +72,11 @@ struct LoopVolume
    *  from P's vertex to a point of the component, or between two of its points extreme
    *  along 21 fixed directions) and center the points' mean. */
   bool hull_skipped = false;
+  /** \brief With hull_skipped: the component was not grown to its end, because the part
+   *  grown from P's vertex already exceeded the extent limit. slice_indices and center
+   *  then describe that part (a subset of the component, containing P's vertex), extent
+   *  is a lower bound from it, and truncated is false (not known). */
+  bool stopped_early = false;
   /** \brief A lower bound of the real (untruncated) extent: extent when not truncated;
    *  otherwise the largest distance from a slab point just outside the ball (joined
    *  to the component by an edge) to a hull vertex, which exceeds
@@ -235,9 +240,11 @@ public:
     return max_extent_;
   }
   /** \brief Volumes whose component is known to be wider than \a limit (the hand's phi)
-   *  skip the convex hull (LoopVolume::hull_skipped): they will be rejected anyway, and
-   *  the hulls of large components are most of the stage's time. 0 (default) or +Inf:
-   *  always; a negative or NaN limit makes compute() fail. */
+   *  skip the convex hull (LoopVolume::hull_skipped), and their component stops growing
+   *  as soon as the part grown exceeds the limit (LoopVolume::stopped_early): they will
+   *  be rejected anyway, and the large components of slabs through an object's body are
+   *  most of the stage's time. Volumes within the limit are the same as without one.
+   *  0 (default) or +Inf: no limit; a negative or NaN limit makes compute() fail. */
   inline void
   setExtentLimit(double limit)
   {

@@ -80,6 +80,8 @@ pcl_loops::GraspFrameEstimator<PointT>::compute(std::vector<GraspFrame>& accepte
                         formatMetres(phi) + " m";
       if (v.truncated)
         f.reject_reason += " (at least; truncated by the search ball)";
+      else if (v.stopped_early)
+        f.reject_reason += " (at least; the slice stopped growing there)";
       else if (v.hull_skipped)
         f.reject_reason += " (at least; hull not needed)";
     }

@@ -192,6 +192,13 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
 
   const double radius = getSearchRadius();
   const double half = slice_width_ / 2;
+  // Upper bound of the slice indices (exclusive).
+  std::size_t index_bound = cx.point_to_vertex.size();
+  if (cx.point_to_vertex.empty()) {
+    index_bound = static_cast<std::size_t>(nv);
+    for (int p : cx.vertex_to_point)
+      index_bound = std::max(index_bound, static_cast<std::size_t>(std::max(p, 0)) + 1);
+  }
 
   // Every loop's sample points first (cheap), then one task per point.
   struct Task
@@ -244,6 +251,8 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
     std::vector<float> nn_sqr;
     std::vector<int> queue, escapes;
     std::vector<Eigen::Vector3d> comp_positions;
+    std::vector<std::uint64_t> index_bits; // sorting large slices: one bit per input index
+    std::vector<int> sorted_indices;
   };
   std::vector<LoopVolume> results(tasks.size());
   const detail::LocalGraph lg(cx);
@@ -330,13 +339,83 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
     queue.clear();
     escapes.clear();
     comp_positions.clear();
+    // With an extent limit, lower bounds of the component's diameter are kept while it
+    // grows: the largest distance from the seed, and the largest distance between its
+    // points extreme along 21 fixed directions (13 axes and diagonals of a cube, 8 in the
+    // slab plane), within a fraction of a percent of the diameter for the rings and
+    // plates that slabs cut from walls. Once one exceeds the limit the volume will be
+    // rejected whatever the rest holds: the growth stops there (stopped_early) and the
+    // hull is skipped. A component that completes below the limit is the same as without it.
+    const bool limited = extent_limit_ > 0 && std::isfinite(extent_limit_);
+    const Eigen::Vector3d ps = detail::vertexPosition(cx, seed);
+    std::array<Eigen::Vector3d, 21> dirs;
+    std::array<double, 21> lo, hi;
+    std::array<int, 21> ilo{}, ihi{};
+    int nd = 0;
+    if (limited) {
+      const Eigen::Vector3d u = vol.tangent.unitOrthogonal();
+      const Eigen::Vector3d w2 = vol.tangent.cross(u);
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b)
+          for (int c = -1; c <= 1; ++c) {
+            // one of each pair +-(a, b, c): the first non-zero component positive
+            const int first = a != 0 ? a : b != 0 ? b : c;
+            if (first > 0)
+              dirs[static_cast<std::size_t>(nd++)] = Eigen::Vector3d(a, b, c).normalized();
+          }
+      for (int q = 0; q < 8; ++q) {
+        const double t = 3.14159265358979323846 * q / 8.0;
+        dirs[static_cast<std::size_t>(nd++)] = std::cos(t) * u + std::sin(t) * w2;
+      }
+      lo.fill(std::numeric_limits<double>::infinity());
+      hi.fill(-std::numeric_limits<double>::infinity());
+    }
+    double seed_bound = 0; // max |x - seed| over the component so far
+    auto extremes_bound = [&]() {
+      double lb = 0;
+      std::array<int, 42> ext;
+      for (int q = 0; q < nd; ++q) {
+        ext[static_cast<std::size_t>(2 * q)] = ilo[static_cast<std::size_t>(q)];
+        ext[static_cast<std::size_t>(2 * q + 1)] = ihi[static_cast<std::size_t>(q)];
+      }
+      for (int a = 0; a < 2 * nd; ++a)
+        for (int b = a + 1; b < 2 * nd; ++b)
+          lb = std::max(lb, (comp_positions[static_cast<std::size_t>(ext[static_cast<std::size_t>(a)])] -
+                             comp_positions[static_cast<std::size_t>(ext[static_cast<std::size_t>(b)])]).norm());
+      return lb;
+    };
+    std::size_t next_check = 64;
+    bool stopped = false;
     // Breadth-first over the local copy (local ids; stamps are per local id).
     const int ls = lg.to_local[static_cast<std::size_t>(seed)];
     queue.push_back(ls);
     comp_stamp[static_cast<std::size_t>(ls)] = stamp;
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const int v = queue[head];
-      comp_positions.push_back(lg.pos[static_cast<std::size_t>(v)]);
+      const Eigen::Vector3d& xv = lg.pos[static_cast<std::size_t>(v)];
+      comp_positions.push_back(xv);
+      if (limited) {
+        seed_bound = std::max(seed_bound, (xv - ps).norm());
+        const int i = static_cast<int>(comp_positions.size()) - 1;
+        for (int q = 0; q < nd; ++q) {
+          const double d = dirs[static_cast<std::size_t>(q)].dot(xv);
+          if (d < lo[static_cast<std::size_t>(q)]) {
+            lo[static_cast<std::size_t>(q)] = d;
+            ilo[static_cast<std::size_t>(q)] = i;
+          }
+          if (d > hi[static_cast<std::size_t>(q)]) {
+            hi[static_cast<std::size_t>(q)] = d;
+            ihi[static_cast<std::size_t>(q)] = i;
+          }
+        }
+        if (seed_bound > extent_limit_ ||
+            (comp_positions.size() >= next_check && extremes_bound() > extent_limit_)) {
+          stopped = true;
+          break;
+        }
+        if (comp_positions.size() >= next_check)
+          next_check = comp_positions.size() + std::max<std::size_t>(64, comp_positions.size() / 8);
+      }
       const int b = lg.offsets[static_cast<std::size_t>(v)];
       const int e = lg.offsets[static_cast<std::size_t>(v) + 1];
       for (int j = b; j < e; ++j) {
@@ -358,6 +437,8 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
         queue.push_back(w);
       }
     }
+    // The component (or, stopped early, the part grown: the vertices taken so far).
+    queue.resize(comp_positions.size());
     for (int& v : queue)
       v = lg.to_global[static_cast<std::size_t>(v)];
     for (int v : queue) {
@@ -370,70 +451,48 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
                                         ? v
                                         : cx.vertex_to_point[vs]);
     }
-    std::sort(vol.slice_indices.begin(), vol.slice_indices.end());
+    // Sorted (the indices are distinct: each input point belongs to one vertex). Large
+    // slices through one bit per input index, read back in order; small ones sorted.
+    std::vector<int>& si = vol.slice_indices;
+    bool by_bits = si.size() * 8 > index_bound / 64;
+    if (by_bits) {
+      std::vector<std::uint64_t>& bits = sc.index_bits;
+      bits.assign((index_bound + 63) / 64, 0);
+      for (int idx : si) {
+        if (idx < 0 || static_cast<std::size_t>(idx) >= index_bound) {
+          by_bits = false;
+          break;
+        }
+        bits[static_cast<std::size_t>(idx) >> 6] |= std::uint64_t(1) << (idx & 63);
+      }
+      std::vector<int>& sorted = sc.sorted_indices;
+      sorted.clear();
+      for (std::size_t w = 0; w < bits.size() && by_bits; ++w)
+        for (std::uint64_t b = bits[w]; b; b &= b - 1)
+          sorted.push_back(static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(b))));
+      by_bits = by_bits && sorted.size() == si.size();
+      if (by_bits)
+        si.swap(sorted);
+    }
+    if (!by_bits)
+      std::sort(si.begin(), si.end());
 
-    if (extent_limit_ > 0 && std::isfinite(extent_limit_)) {
-      // The hull's diameter is at least the distance from the seed to any point.
-      const Eigen::Vector3d ps = detail::vertexPosition(cx, seed);
-      double lb = 0;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (const Eigen::Vector3d& x : comp_positions) {
-        lb = std::max(lb, (x - ps).norm());
-        mean += x;
-      }
-      if (!(lb > extent_limit_) && comp_positions.size() > 8) {
-        // Points extreme along 13 fixed directions (axes, face and body diagonals) and
-        // 8 in the slab plane: the largest distance between two of them is also a lower
-        // bound of the diameter, within a fraction of a percent of it for the rings and
-        // plates that slabs cut from walls.
-        Eigen::Vector3d u = vol.tangent.unitOrthogonal();
-        Eigen::Vector3d w2 = vol.tangent.cross(u);
-        std::array<Eigen::Vector3d, 21> dirs;
-        int nd = 0;
-        for (int a = -1; a <= 1; ++a)
-          for (int b = -1; b <= 1; ++b)
-            for (int c = -1; c <= 1; ++c) {
-              // one of each pair +-(a, b, c): the first non-zero component positive
-              const int first = a != 0 ? a : b != 0 ? b : c;
-              if (first > 0)
-                dirs[static_cast<std::size_t>(nd++)] = Eigen::Vector3d(a, b, c).normalized();
-            }
-        for (int k = 0; k < 8; ++k) {
-          const double t = 3.14159265358979323846 * k / 8.0;
-          dirs[static_cast<std::size_t>(nd++)] = std::cos(t) * u + std::sin(t) * w2;
-        }
-        std::array<double, 21> lo, hi;
-        std::array<int, 21> ilo{}, ihi{};
-        lo.fill(std::numeric_limits<double>::infinity());
-        hi.fill(-std::numeric_limits<double>::infinity());
-        for (std::size_t i = 0; i < comp_positions.size(); ++i)
-          for (int k = 0; k < nd; ++k) {
-            const double d = dirs[static_cast<std::size_t>(k)].dot(comp_positions[i]);
-            if (d < lo[static_cast<std::size_t>(k)]) {
-              lo[static_cast<std::size_t>(k)] = d;
-              ilo[static_cast<std::size_t>(k)] = static_cast<int>(i);
-            }
-            if (d > hi[static_cast<std::size_t>(k)]) {
-              hi[static_cast<std::size_t>(k)] = d;
-              ihi[static_cast<std::size_t>(k)] = static_cast<int>(i);
-            }
-          }
-        std::vector<int> ext;
-        for (int k = 0; k < nd; ++k) {
-          ext.push_back(ilo[static_cast<std::size_t>(k)]);
-          ext.push_back(ihi[static_cast<std::size_t>(k)]);
-        }
-        for (std::size_t a = 0; a < ext.size(); ++a)
-          for (std::size_t b = a + 1; b < ext.size(); ++b)
-            lb = std::max(lb, (comp_positions[static_cast<std::size_t>(ext[a])] -
-                               comp_positions[static_cast<std::size_t>(ext[b])]).norm());
-      }
+    if (limited) {
+      double lb = seed_bound;
+      if (!stopped && !(lb > extent_limit_) && comp_positions.size() > 8)
+        lb = std::max(lb, extremes_bound());
+      else if (stopped)
+        lb = std::max(lb, extremes_bound());
       if (lb > extent_limit_) {
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3d& x : comp_positions)
+          mean += x;
         vol.hull_skipped = true;
+        vol.stopped_early = stopped;
         vol.hull_dimension = -1;
         vol.center = mean / static_cast<double>(comp_positions.size());
         vol.extent = lb;
-        vol.truncated = !escapes.empty();
+        vol.truncated = !stopped && !escapes.empty();
         vol.extent_lower_bound = lb;
         return true;
       }
