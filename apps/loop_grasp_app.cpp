@@ -466,8 +466,9 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   double volumes_ms = 0, frames_ms = 0;
   if (!hands.empty() && !loops.empty()) {
     pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    // Shared by the hands; the slicer builds it on first use (interpolated loop points
+    // whose edge leaves the slab), so the default run never pays for it.
     auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(false);
-    tree->setInputCloud(cloud);
     double max_diameter = 0;
     for (const auto& l : loops)
       max_diameter = std::max(max_diameter, l.diameter);

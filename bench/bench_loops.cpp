@@ -219,8 +219,7 @@ main(int argc, char** argv)
     double max_diameter = 0;
     for (const auto& l : loops)
       max_diameter = std::max(max_diameter, l.diameter);
-    auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(false);
-    tree->setInputCloud(cloud);
+    auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(false); // built on first use, as in the app
     pcl_loops::LoopSliceVolume<pcl::PointXYZ> slicer;
     slicer.setInputCloud(cloud);
     slicer.setInputComplex(complex);

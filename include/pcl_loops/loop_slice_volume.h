@@ -270,8 +270,12 @@ public:
   {
     return threads_;
   }
-  /** \brief A search method for the radius queries (default: a pcl::search::KdTree
-   *  built once per compute() over the input cloud and indices). */
+  /** \brief A search method for the radius queries, which only seed interpolated loop
+   *  points (setLoopPointStep) whose edge ends both lie outside the slab. Built on first
+   *  use: a search object whose input cloud is not this input gets
+   *  setInputCloud(input, indices) then (share one unbuilt object between slicers of
+   *  the same cloud to build it at most once); default: a pcl::search::KdTree built on
+   *  first use in each compute(). */
   inline void
   setSearchMethod(const SearchPtr& search)
   {

@@ -94,10 +94,8 @@ pcl_loops::LoopGraspPipeline<PointT>::compute(LoopGraspResult& result)
     HandGrasps hg;
     hg.hand = hand;
     t = Clock::now();
-    if (!tree && !loops.empty()) {
+    if (!tree && !loops.empty()) // built by the first slicer that needs it (if any)
       tree.reset(new pcl::search::KdTree<PointT>(false));
-      tree->setInputCloud(input_, indices_);
-    }
     hg.search_radius = max_extent_ > 0
                            ? max_extent_
                            : std::max(2 * hand.height + max_diameter, 1.25 * hand.phi);
