@@ -135,8 +135,9 @@ FiltrationPersistence::compute(const LoopComplex& complex)
   const std::size_t n = complex.numVertices();
   detail::UnionFind uf(n);
   std::vector<char> positive;
-  const bool cleared = detail::positiveTriangles(complex, positive);
-  im.red.compute(complex, uf, cleared ? &positive : nullptr);
+  const bool given = complex.positive_triangles.size() == complex.triangles.size() && !complex.triangles.empty();
+  const bool cleared = given || detail::positiveTriangles(complex, positive);
+  im.red.compute(complex, uf, cleared ? (given ? &complex.positive_triangles : &positive) : nullptr);
   im.red.barcode(complex, im.h1);
 
   // H0: replay the tree edges with component sizes.
