@@ -98,26 +98,5 @@ struct BoundaryReduction
 bool
 positiveTriangles(const LoopComplex& c, std::vector<char>& positive);
 
-/** The same dual union-find from given cofaces: \a coface(t) gives the ids of the two
- *  cells on either side of triangle t (in [0, \a num_cells), or -1 for a cell outside
- *  the complex), triangles in filtration order. Sets positive[t] (size \a nt). Used by
- *  the Delaunay extraction, which knows each triangle's cells from CGAL's adjacency. */
-template <typename F>
-void
-positiveFromCofaces(std::size_t nt, std::size_t num_cells, F coface, std::vector<char>& positive)
-{
-  positive.assign(nt, 0);
-  UnionFind dual(num_cells + 1);
-  const int outside = static_cast<int>(num_cells);
-  for (std::size_t t = nt; t-- > 0;) {
-    const auto cf = coface(t);
-    const int a = cf[0] < 0 ? outside : cf[0];
-    const int b = cf[1] < 0 ? outside : cf[1];
-    if (a == b)
-      continue; // a triangle of no tetrahedron
-    positive[t] = dual.unite(a, b) ? 1 : 0;
-  }
-}
-
 } // namespace detail
 } // namespace pcl_loops

@@ -5,12 +5,8 @@
 #include <pcl_loops/loop_complex.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
-#include <CGAL/Delaunay_triangulation_cell_base_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
-
-#include "boundary_reduction.h"
 
 #include <algorithm>
 #include <array>
@@ -28,11 +24,8 @@ namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, Kernel>;
-// Cells carry an int (the K_d tetrahedron's id, or -1), which fits in the cell's padding.
-using Cb = CGAL::Triangulation_cell_base_with_info_3<int, Kernel, CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
-using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
-static_assert(sizeof(Tds::Cell) <= 72, "the cell's id must not grow CGAL's cells");
 
 inline double
 distance(const std::array<double, 3>& a, const std::array<double, 3>& b)
@@ -125,7 +118,7 @@ LoopComplex::memoryBytes() const
          positions.capacity() * sizeof(positions[0]) +
          point_to_vertex.capacity() * sizeof(int) + edges.capacity() * sizeof(Edge) +
          triangles.capacity() * sizeof(triangles[0]) +
-         tetrahedra.capacity() * sizeof(tetrahedra[0]) + positive_triangles.capacity() +
+         tetrahedra.capacity() * sizeof(tetrahedra[0]) +
          adjacency_offsets.capacity() * sizeof(int) +
          adjacency_edges.capacity() * sizeof(int);
 }
@@ -266,58 +259,46 @@ buildComplex(const double* xyz,
     pts.clear();
     pts.shrink_to_fit();
     out.dimension = dt.dimension();
-    std::size_t kd_facets = 0; // K_d triangles (dimension 3)
 
     if (dt.dimension() == 3) {
       // Edges from the finite cells (every finite edge lies in one), bucketed by the
       // smaller end and deduplicated per vertex: much faster than CGAL's edge iterator,
       // which circulates around every edge. Tetrahedra are counted on the way.
       std::vector<int> count(n + 1, 0);
-      // Cell ids: the K_d tetrahedra numbered in the first pass, -1 for every other cell
-      // (the infinite ones included). K_d facets are counted there too (each once: from
-      // the cell with the smaller address, or the finite one), so that the triangle
-      // arrays are reserved exactly.
-      for (auto it = dt.all_cells_begin(); it != dt.all_cells_end(); ++it)
-        it->info() = -1;
-      bool first_pass = true;
-      std::size_t tets = 0;
       auto for_short_pairs = [&](auto&& f) {
-        // Edge bits: (0,1) (0,2) (0,3) (1,2) (1,3) (2,3); the facet opposite vertex i
-        // has the three edges not touching i.
-        static constexpr unsigned facet_edges[4] = {0x38u, 0x26u, 0x15u, 0x0Bu};
         for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
           int t[4];
           for (int j = 0; j < 4; ++j)
             t[j] = it->vertex(j)->info();
-          unsigned kept = 0, bit = 0;
+          int kept = 0;
           for (int x = 0; x < 4; ++x)
-            for (int y = x + 1; y < 4; ++y, ++bit) {
+            for (int y = x + 1; y < 4; ++y) {
               const int a = std::min(t[x], t[y]), b = std::max(t[x], t[y]);
               if (distance(out.positions[static_cast<std::size_t>(a)],
                            out.positions[static_cast<std::size_t>(b)]) < d) {
                 f(a, b);
-                kept |= 1u << bit;
+                ++kept;
               }
             }
-          if (!first_pass)
-            continue;
-          if (kept == 0x3Fu)
-            it->info() = static_cast<int>(tets++);
-          for (int i = 0; i < 4; ++i)
-            if ((kept & facet_edges[i]) == facet_edges[i]) {
-              const auto nb_cell = it->neighbor(i);
-              if (dt.is_infinite(nb_cell) || &*it < &*nb_cell)
-                ++kd_facets;
-            }
+          if (kept == 6)
+            f(-1, -1);
         }
       };
-      for_short_pairs([&](int a, int) { ++count[static_cast<std::size_t>(a) + 1]; });
-      first_pass = false;
+      std::size_t tets = 0;
+      for_short_pairs([&](int a, int) {
+        if (a < 0)
+          ++tets;
+        else
+          ++count[static_cast<std::size_t>(a) + 1];
+      });
       for (std::size_t v = 0; v < n; ++v)
         count[v + 1] += count[v];
       std::vector<int> nb(static_cast<std::size_t>(count[n]));
       std::vector<int> fill(count.begin(), count.end() - 1);
-      for_short_pairs([&](int a, int b) { nb[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = b; });
+      for_short_pairs([&](int a, int b) {
+        if (a >= 0)
+          nb[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = b;
+      });
       fill.clear();
       fill.shrink_to_fit();
       for (std::size_t v = 0; v < n; ++v) {
@@ -346,20 +327,6 @@ buildComplex(const double* xyz,
     finalizeEdges(out);
 
     if (dt.dimension() >= 2) {
-      // In dimension 3, each K_d triangle also records its two cells' ids (K_d
-      // tetrahedra or -1) with its two youngest edges, which are its filtration key
-      // (two edges determine a triangle): sorted alike, the records line up with the
-      // sorted triangles, and the dual union-find below needs no lookup.
-      struct Coface
-      {
-        int e2, e1, c0, c1;
-      };
-      std::vector<Coface> cofaces;
-      const bool with_cofaces = dt.dimension() == 3;
-      if (with_cofaces) {
-        out.triangles.reserve(kd_facets);
-        cofaces.reserve(kd_facets);
-      }
       for (auto it = dt.finite_facets_begin(); it != dt.finite_facets_end(); ++it) {
         int vtx[3];
         int k = 0;
@@ -378,23 +345,9 @@ buildComplex(const double* xyz,
         if (e2 < 0)
           continue;
         out.triangles.push_back({e0, e1, e2});
-        if (with_cofaces) {
-          int hi = std::max(e0, std::max(e1, e2));
-          int mid = e0 + e1 + e2 - hi - std::min(e0, std::min(e1, e2));
-          cofaces.push_back({hi, mid, it->first->info(), it->first->neighbor(it->second)->info()});
-        }
       }
       sortTriangles(out);
       out.triangles.shrink_to_fit();
-      if (with_cofaces && cofaces.size() == out.triangles.size()) {
-        std::sort(cofaces.begin(), cofaces.end(), [](const Coface& a, const Coface& b) {
-          return a.e2 != b.e2 ? a.e2 < b.e2 : a.e1 < b.e1;
-        });
-        detail::positiveFromCofaces(
-            cofaces.size(), out.num_tetrahedra,
-            [&](std::size_t t) { return std::array<int, 2>{cofaces[t].c0, cofaces[t].c1}; },
-            out.positive_triangles);
-      }
     }
     if (dt.dimension() == 3 && keep_tetrahedra) {
       out.tetrahedra.reserve(out.num_tetrahedra);
@@ -513,14 +466,9 @@ restrictComplex(const LoopComplex& complex, double d)
     ++m;
   c.edges.assign(complex.edges.begin(), complex.edges.begin() + static_cast<long>(m));
   finalizeEdges(c);
-  // Triangles are sorted by their youngest edge: those of K_d' are a prefix too, and so
-  // are their flags (a triangle's sign depends only on the filtration before it).
   for (const auto& t : complex.triangles)
     if (static_cast<std::size_t>(t[2]) < m)
       c.triangles.push_back(t);
-  if (complex.positive_triangles.size() == complex.triangles.size())
-    c.positive_triangles.assign(complex.positive_triangles.begin(),
-                                complex.positive_triangles.begin() + static_cast<long>(c.triangles.size()));
   for (const auto& t : complex.tetrahedra) {
     bool all = true;
     for (int a = 0; a < 4 && all; ++a)

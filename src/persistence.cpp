@@ -135,9 +135,8 @@ FiltrationPersistence::compute(const LoopComplex& complex)
   const std::size_t n = complex.numVertices();
   detail::UnionFind uf(n);
   std::vector<char> positive;
-  const bool given = complex.positive_triangles.size() == complex.triangles.size() && !complex.triangles.empty();
-  const bool cleared = given || detail::positiveTriangles(complex, positive);
-  im.red.compute(complex, uf, cleared ? (given ? &complex.positive_triangles : &positive) : nullptr);
+  const bool cleared = detail::positiveTriangles(complex, positive);
+  im.red.compute(complex, uf, cleared ? &positive : nullptr);
   im.red.barcode(complex, im.h1);
 
   // H0: replay the tree edges with component sizes.

@@ -180,23 +180,17 @@ computeAnnotation(const LoopComplex& c, Annotation& out)
   UnionFind uf(n);
   detail::BoundaryReduction red;
   std::vector<char> positive;
-  const auto t_pos = std::chrono::steady_clock::now();
-  // The extraction's flags when it made them (from CGAL's cell adjacency), else the
-  // same union-find with the tetrahedra's faces looked up.
-  const bool given = c.positive_triangles.size() == c.triangles.size() && !c.triangles.empty();
-  const bool cleared = given || detail::positiveTriangles(c, positive);
-  const std::vector<char>& flags = given ? c.positive_triangles : positive;
+  const bool cleared = detail::positiveTriangles(c, positive);
   const auto t_red = std::chrono::steady_clock::now();
-  const double pos_ms = std::chrono::duration<double, std::milli>(t_red - t_pos).count();
-  red.compute(c, uf, cleared ? &flags : nullptr);
+  red.compute(c, uf, cleared ? &positive : nullptr);
   if (std::getenv("PCL_LOOPS_DEBUG")) {
     std::size_t flagged = 0, negative = 0;
-    for (char p : flags)
+    for (char p : positive)
       flagged += p != 0;
     for (int kq : red.killer)
       negative += kq >= 0;
-    std::fprintf(stderr, "  annotation: %zu triangles, %zu negative, %zu positive flagged, %zu positive unflagged, dual union-find %.1f ms, reduction %.1f ms\n",
-                 c.triangles.size(), negative, flagged, c.triangles.size() - negative - flagged, pos_ms, msSince(t_red));
+    std::fprintf(stderr, "  annotation: %zu triangles, %zu negative, %zu positive flagged, %zu positive unflagged, reduction %.1f ms\n",
+                 c.triangles.size(), negative, flagged, c.triangles.size() - negative - flagged, msSince(t_red));
   }
   positive = std::vector<char>();
   const std::vector<int>& nt_index = red.nt_index;

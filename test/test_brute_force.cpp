@@ -334,51 +334,6 @@ buildCloud(const Points& pts, double d)
 }
 
 /** Checks of a Delaunay complex against its input that need no topology. */
-/** Positive triangles by dense elimination: t is positive when its boundary is in the
- *  span of the boundaries before it (it closes a 2-cycle). */
-std::vector<char>
-positiveByElimination(const LoopComplex& k)
-{
-  std::vector<char> out(k.triangles.size(), 0);
-  DenseZ2Basis span(k.edges.size());
-  for (std::size_t t = 0; t < k.triangles.size(); ++t)
-    out[t] = span.insert(triangleBoundary(k, t)) ? 0 : 1;
-  return out;
-}
-
-/** The extraction's positive-triangle flags: present in dimension 3, each flagged
- *  triangle positive, one flagged per tetrahedron (each kills one 2-cycle) and, when
- *  \a exact, every positive triangle flagged. */
-void
-checkPositiveFlags(const LoopComplex& k, bool exact, std::vector<std::string>& errors)
-{
-  if (k.dimension != 3 || k.triangles.empty()) {
-    if (!k.positive_triangles.empty())
-      errors.push_back("positive-triangle flags outside dimension 3");
-    return;
-  }
-  if (k.positive_triangles.size() != k.triangles.size()) {
-    errors.push_back("no positive-triangle flag per triangle");
-    return;
-  }
-  const std::vector<char> truth = positiveByElimination(k);
-  std::size_t flagged = 0, positive = 0;
-  for (std::size_t t = 0; t < truth.size(); ++t) {
-    flagged += k.positive_triangles[t] != 0;
-    positive += truth[t] != 0;
-    if (k.positive_triangles[t] && !truth[t]) {
-      errors.push_back("triangle " + std::to_string(t) + " flagged positive, but its boundary is new");
-      return;
-    }
-  }
-  if (flagged != k.num_tetrahedra)
-    errors.push_back(std::to_string(flagged) + " flagged positive triangles for " +
-                     std::to_string(k.num_tetrahedra) + " tetrahedra");
-  if (exact && flagged != positive)
-    errors.push_back(std::to_string(flagged) + " of " + std::to_string(positive) +
-                     " positive triangles flagged in the whole complex");
-}
-
 std::vector<std::string>
 checkCloudComplex(const Points& pts, double d, const LoopComplex& k)
 {
@@ -485,29 +440,6 @@ checkCloudComplex(const Points& pts, double d, const LoopComplex& k)
                      " tetrahedra, true counts " + std::to_string(k.num_tetrahedra));
   if (!k2.tetrahedra.empty())
     errors.push_back("keep_tetrahedra = false keeps tetrahedra");
-  checkPositiveFlags(k, false, errors);
-  if (k2.positive_triangles != k.positive_triangles)
-    errors.push_back("keep_tetrahedra = false gives other positive-triangle flags");
-  // The whole Delaunay complex: its flags are exact, and K_d's prefix of them is what
-  // the auto-d path (restrictComplex) hands on.
-  LoopComplex full;
-  if (!buildFullDelaunayComplex(xyz.data(), pts.size(), nullptr, full, &err)) {
-    errors.push_back("the whole complex fails: " + err);
-    return errors;
-  }
-  checkPositiveFlags(full, true, errors);
-  const LoopComplex cut = restrictComplex(full, d);
-  if (cut.triangles != k.triangles)
-    errors.push_back("restrictComplex(full, d) has other triangles than K_d");
-  else if (cut.dimension == 3 && !cut.triangles.empty()) {
-    if (cut.positive_triangles.size() != cut.triangles.size())
-      errors.push_back("restrictComplex drops the positive-triangle flags");
-    else {
-      const std::vector<char> truth = positiveByElimination(cut);
-      if (cut.positive_triangles != truth)
-        errors.push_back("restrictComplex's flags are not exactly the positive triangles of K_d");
-    }
-  }
   return errors;
 }
 

@@ -63,14 +63,6 @@ struct PCL_LOOPS_EXPORTS LoopComplex
   std::vector<std::array<int, 4>> tetrahedra;
   /** \brief Number of tetrahedra of K_d (also when they were not kept). */
   std::size_t num_tetrahedra = 0;
-  /** \brief Per triangle, 1 when it is known to be positive (it closes a 2-cycle),
-   *  found by the Delaunay extraction (dimension 3) with a union-find over the cells on
-   *  either side of each triangle: the tetrahedra of the complex, and one "outside" for
-   *  every other Delaunay cell. Every flagged triangle is positive; for K_d a few may
-   *  be missed (those closing a void that K_d never fills), for the whole Delaunay
-   *  complex none is. Empty when not computed (other dimensions, other builders). The
-   *  annotation skips the flagged triangles' columns ("clearing"). */
-  std::vector<char> positive_triangles;
 
   /** \brief CSR vertex -> incident edges: the edges of vertex v are
    *  adjacency_edges[adjacency_offsets[v] .. adjacency_offsets[v+1]), ordered by the
