@@ -76,22 +76,47 @@ positiveTriangles(const LoopComplex& c, std::vector<char>& positive)
   };
   const int outside = static_cast<int>(c.tetrahedra.size());
   std::vector<std::array<int, 2>> coface(nt, {-1, -1});
-  for (std::size_t k = 0; k < c.tetrahedra.size(); ++k) {
-    const auto& v = c.tetrahedra[k];
-    const int faces[4][3] = {{v[0], v[1], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[3]},
-                             {v[1], v[2], v[3]}};
-    for (const auto& f : faces) {
-      const int t = triangle_of(f[0], f[1], f[2]);
-      if (t < 0)
-        return false;
-      auto& cf = coface[static_cast<std::size_t>(t)];
-      if (cf[0] < 0)
-        cf[0] = static_cast<int>(k);
-      else if (cf[1] < 0)
-        cf[1] = static_cast<int>(k);
-      else
-        return false; // not a 3-manifold triangulation
+  // The tetrahedra in batches: each step's random reads (the group starts, the groups,
+  // the coface slots) are prefetched for the whole batch before they are used, so their
+  // cache misses overlap instead of queueing one after another. The slots are filled in
+  // the same order as one tetrahedron at a time.
+  constexpr std::size_t kBatch = 32;
+  std::array<int, 4 * kBatch> face_id{};
+  const std::size_t ntet = c.tetrahedra.size();
+  for (std::size_t k0 = 0; k0 < ntet; k0 += kBatch) {
+    const std::size_t k1 = std::min(ntet, k0 + kBatch);
+    for (std::size_t k = k0; k < k1; ++k)
+      __builtin_prefetch(&start[static_cast<std::size_t>(c.tetrahedra[k][1])]);
+    for (std::size_t k = k0; k < k1; ++k) {
+      const auto& v = c.tetrahedra[k];
+      const Key* g0 = keys.data() + start[static_cast<std::size_t>(v[0])];
+      const Key* g1 = keys.data() + start[static_cast<std::size_t>(v[1])];
+      __builtin_prefetch(g0);
+      __builtin_prefetch(g1);
+      __builtin_prefetch(reinterpret_cast<const char*>(g1) + 64);
     }
+    for (std::size_t k = k0; k < k1; ++k) {
+      const auto& v = c.tetrahedra[k];
+      const int faces[4][3] = {{v[0], v[1], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[3]},
+                               {v[1], v[2], v[3]}};
+      for (int f = 0; f < 4; ++f) {
+        const int t = triangle_of(faces[f][0], faces[f][1], faces[f][2]);
+        if (t < 0)
+          return false;
+        face_id[(k - k0) * 4 + static_cast<std::size_t>(f)] = t;
+        __builtin_prefetch(&coface[static_cast<std::size_t>(t)], 1);
+      }
+    }
+    for (std::size_t k = k0; k < k1; ++k)
+      for (std::size_t f = 0; f < 4; ++f) {
+        auto& cf = coface[static_cast<std::size_t>(face_id[(k - k0) * 4 + f])];
+        if (cf[0] < 0)
+          cf[0] = static_cast<int>(k);
+        else if (cf[1] < 0)
+          cf[1] = static_cast<int>(k);
+        else
+          return false; // not a 3-manifold triangulation
+      }
   }
   positive.assign(nt, 0);
   UnionFind dual(c.tetrahedra.size() + 1);
