@@ -11,7 +11,11 @@ if len(sys.argv) > 2:
         if l.strip():
             r = json.loads(l)
             if "status" not in r and r.get("mode") == "exact":
-                before[(r["shape"], r["points"], r.get("factor", 0))] = r
+                k = (r["shape"], r["points"], r.get("factor", 0))
+                # the fastest of an earlier run's repeats, as its own table showed
+                if k not in before or (r["delaunay_stage_ms"] + r["loop_stage_ms"] <
+                                       before[k]["delaunay_stage_ms"] + before[k]["loop_stage_ms"]):
+                    before[k] = r
 # A configuration measured several times (run_bench.sh with REPEAT > 1): the fastest run
 # wins (by Delaunay + loop stage, the whole pipeline, or the triangulation), so that a
 # run slowed by the machine's other load does not stand for the code; the repeats must
