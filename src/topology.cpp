@@ -106,6 +106,13 @@ BoundaryReduction::compute(const LoopComplex& c, UnionFind& uf, const std::vecto
   red_len.assign(k, 0);
   killer.assign(k, -1);
   std::vector<int> col, tmp;
+  // A column that stays long through many additions (the few positive triangles the
+  // clearing misses reduce to zero through hundreds of additions of long columns)
+  // continues in a dense bit vector
+  // over the non-tree indices: an addition then flips the added column's bits instead of
+  // merging two lists, and the next pivot is the highest set bit below the last one.
+  constexpr std::size_t kDenseColumn = 256, kDenseAfter = 16;
+  std::vector<std::uint64_t> dense;
   for (std::size_t t = 0; t < c.triangles.size(); ++t) {
     if (positive && (*positive)[t])
       continue;
@@ -116,10 +123,43 @@ BoundaryReduction::compute(const LoopComplex& c, UnionFind& uf, const std::vecto
         col.push_back(q);
     }
     std::sort(col.begin(), col.end());
+    std::size_t additions = 0;
     while (!col.empty()) {
-      const int low = col.back();
+      int low = col.back();
       if (killer[static_cast<std::size_t>(low)] < 0)
         break;
+      if (col.size() > kDenseColumn && ++additions > kDenseAfter) {
+        if (dense.empty())
+          dense.assign((k + 63) / 64, 0);
+        std::size_t min_word = static_cast<std::size_t>(col.front()) >> 6;
+        for (int q : col)
+          dense[static_cast<std::size_t>(q) >> 6] ^= std::uint64_t(1) << (q & 63);
+        bool zero = false;
+        while (killer[static_cast<std::size_t>(low)] >= 0) {
+          const int* r = red_data.data() + red_off[static_cast<std::size_t>(low)];
+          const int rn = red_len[static_cast<std::size_t>(low)];
+          for (int i = 0; i < rn; ++i)
+            dense[static_cast<std::size_t>(r[i]) >> 6] ^= std::uint64_t(1) << (r[i] & 63);
+          min_word = std::min(min_word, static_cast<std::size_t>(r[0]) >> 6);
+          // Bit low is cleared (it is r's pivot) and nothing above it is set.
+          std::size_t w = static_cast<std::size_t>(low) >> 6;
+          while (dense[w] == 0 && w > min_word)
+            --w;
+          if (dense[w] == 0) {
+            zero = true;
+            break;
+          }
+          low = static_cast<int>(w * 64 + 63 - static_cast<std::size_t>(__builtin_clzll(dense[w])));
+        }
+        col.clear();
+        if (!zero)
+          for (std::size_t w = min_word; w <= static_cast<std::size_t>(low) >> 6; ++w) {
+            for (std::uint64_t b = dense[w]; b; b &= b - 1)
+              col.push_back(static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(b))));
+            dense[w] = 0;
+          }
+        break;
+      }
       xorSorted(col.data(), col.size(), red_data.data() + red_off[static_cast<std::size_t>(low)],
                 static_cast<std::size_t>(red_len[static_cast<std::size_t>(low)]), tmp);
       col.swap(tmp);
