@@ -220,6 +220,7 @@ computeAnnotation(const LoopComplex& c, Annotation& out)
   UnionFind uf(n);
   detail::BoundaryReduction red;
   std::vector<char> positive;
+  const auto t_pos = std::chrono::steady_clock::now();
   const bool cleared = detail::positiveTriangles(c, positive);
   const auto t_red = std::chrono::steady_clock::now();
   red.compute(c, uf, cleared ? &positive : nullptr);
@@ -229,8 +230,9 @@ computeAnnotation(const LoopComplex& c, Annotation& out)
       flagged += p != 0;
     for (int kq : red.killer)
       negative += kq >= 0;
-    std::fprintf(stderr, "  annotation: %zu triangles, %zu negative, %zu positive flagged, %zu positive unflagged, reduction %.1f ms\n",
-                 c.triangles.size(), negative, flagged, c.triangles.size() - negative - flagged, msSince(t_red));
+    std::fprintf(stderr, "  annotation: %zu triangles, %zu negative, %zu positive flagged, %zu positive unflagged, dual union-find %.1f ms, reduction %.1f ms\n",
+                 c.triangles.size(), negative, flagged, c.triangles.size() - negative - flagged,
+                 std::chrono::duration<double, std::milli>(t_red - t_pos).count(), msSince(t_red));
   }
   positive = std::vector<char>();
   const std::vector<int>& nt_index = red.nt_index;
