@@ -36,7 +36,8 @@ positiveTriangles(const LoopComplex& c, std::vector<char>& positive)
   if (c.dimension != 3 || c.tetrahedra.size() != c.num_tetrahedra || c.tetrahedra.empty())
     return false;
   // Triangle id of a vertex triple a < b < x: the triangles grouped by their smallest
-  // vertex (counting sort), each group sorted by (b, x); a lookup scans one small group.
+  // vertex (counting sort); a lookup scans one group (a handful of triangles), or
+  // searches it when it is large (those groups are sorted by (b, x)).
   const std::size_t nv = c.numVertices();
   struct Key
   {
@@ -44,10 +45,15 @@ positiveTriangles(const LoopComplex& c, std::vector<char>& positive)
   };
   std::vector<int> start(nv + 1, 0);
   std::vector<std::array<int, 3>> tv(nt);
+  // The vertices from the youngest edge (triangles are sorted by it, so these reads
+  // run through the edges in order) and the middle one (prefetched a few ahead).
+  constexpr std::size_t kAhead = 16;
   for (std::size_t t = 0; t < nt; ++t) {
-    const auto& e0 = c.edges[static_cast<std::size_t>(c.triangles[t][0])];
+    if (t + kAhead < nt)
+      __builtin_prefetch(&c.edges[static_cast<std::size_t>(c.triangles[t + kAhead][1])]);
+    const auto& e2 = c.edges[static_cast<std::size_t>(c.triangles[t][2])];
     const auto& e1 = c.edges[static_cast<std::size_t>(c.triangles[t][1])];
-    std::array<int, 3> v{e0.u, e0.v, e1.u == e0.u || e1.u == e0.v ? e1.v : e1.u};
+    std::array<int, 3> v{e2.u, e2.v, e1.u == e2.u || e1.u == e2.v ? e1.v : e1.u};
     std::sort(v.begin(), v.end());
     tv[t] = v;
     ++start[static_cast<std::size_t>(v[0]) + 1];
@@ -63,12 +69,20 @@ positiveTriangles(const LoopComplex& c, std::vector<char>& positive)
   }
   tv.clear();
   tv.shrink_to_fit();
+  constexpr int kScan = 32; // groups up to this size are scanned, larger ones searched
   for (std::size_t v = 0; v < nv; ++v)
-    std::sort(keys.begin() + start[v], keys.begin() + start[v + 1],
-              [](const Key& p, const Key& q) { return p.b != q.b ? p.b < q.b : p.x < q.x; });
+    if (start[v + 1] - start[v] > kScan)
+      std::sort(keys.begin() + start[v], keys.begin() + start[v + 1],
+                [](const Key& p, const Key& q) { return p.b != q.b ? p.b < q.b : p.x < q.x; });
   auto triangle_of = [&](int a, int b, int x) -> int {
     const auto lo = keys.begin() + start[static_cast<std::size_t>(a)];
     const auto hi = keys.begin() + start[static_cast<std::size_t>(a) + 1];
+    if (hi - lo <= kScan) {
+      for (auto it = lo; it != hi; ++it)
+        if (it->b == b && it->x == x)
+          return it->id;
+      return -1;
+    }
     const auto it = std::lower_bound(lo, hi, Key{b, x, 0}, [](const Key& p, const Key& q) {
       return p.b != q.b ? p.b < q.b : p.x < q.x;
     });
