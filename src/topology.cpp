@@ -111,7 +111,13 @@ BoundaryReduction::compute(const LoopComplex& c, UnionFind& uf, const std::vecto
   // continues in a dense bit vector
   // over the non-tree indices: an addition then flips the added column's bits instead of
   // merging two lists, and the next pivot is the highest set bit below the last one.
-  constexpr std::size_t kDenseColumn = 256, kDenseAfter = 16;
+  // PCL_LOOPS_DENSE_COLUMN=N (for tests): every column longer than N entries goes dense
+  // at its first addition.
+  std::size_t kDenseColumn = 256, kDenseAfter = 16;
+  if (const char* env = std::getenv("PCL_LOOPS_DENSE_COLUMN")) {
+    kDenseColumn = static_cast<std::size_t>(std::strtoul(env, nullptr, 10));
+    kDenseAfter = 0;
+  }
   std::vector<std::uint64_t> dense;
   for (std::size_t t = 0; t < c.triangles.size(); ++t) {
     if (positive && (*positive)[t])

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 using namespace pcl_loops;
 
@@ -189,6 +190,60 @@ TEST(Shapes, YcbMugHandleLoop)
 
 // The exact search on complexes large enough for its levels, bounds and workers to
 // matter: the same loops for every worker count, and the plain exact method's total.
+TEST(Shapes, AnnotationIsTheSameWithoutClearing)
+{
+  // Without the tetrahedra the annotation cannot clear the positive triangles: all of
+  // them are reduced, most to zero through long columns (the reduction's dense path).
+  // The annotation, the barcode and the loops must not change.
+  for (const double factor : {6.0, 8.0}) {
+    auto cloud = toCloud(test::sampleTorus(1.0, 0.35, 3000, 5));
+    DelaunayRefine<pcl::PointXYZ> refine;
+    refine.setInputCloud(cloud);
+    refine.setMaxEdgeLength(factor * spacingOf(*cloud));
+    LoopComplex k;
+    ASSERT_TRUE(refine.compute(k)) << refine.getLastError();
+    ASSERT_FALSE(k.tetrahedra.empty());
+    LoopComplex bare = k;
+    bare.tetrahedra.clear();
+    Annotation a, b;
+    computeAnnotation(k, a);
+    computeAnnotation(bare, b);
+    ASSERT_GT(a.rank, 0) << factor;
+    EXPECT_EQ(b.rank, a.rank);
+    EXPECT_EQ(b.offsets, a.offsets);
+    EXPECT_EQ(b.ids, a.ids);
+    EXPECT_EQ(b.class_birth_edge, a.class_birth_edge);
+    ASSERT_EQ(b.pairs.size(), a.pairs.size());
+    for (std::size_t i = 0; i < a.pairs.size(); ++i) {
+      EXPECT_EQ(b.pairs[i].birth_edge, a.pairs[i].birth_edge);
+      EXPECT_EQ(b.pairs[i].death_triangle, a.pairs[i].death_triangle);
+    }
+    ShortestBasisOptions o;
+    ShortestBasisResult ra, rb;
+    computeShortestBasis(k, o, ra);
+    computeShortestBasis(bare, o, rb);
+    ASSERT_EQ(ra.loops.size(), rb.loops.size());
+    for (std::size_t i = 0; i < ra.loops.size(); ++i)
+      EXPECT_EQ(ra.loops[i].edges, rb.loops[i].edges);
+    // Every column that ever has more than one entry reduced in the dense bit vector
+    // (zero and non-zero results alike): the same annotation and barcode.
+    ASSERT_EQ(setenv("PCL_LOOPS_DENSE_COLUMN", "1", 1), 0);
+    for (const LoopComplex* x : {&k, &bare}) {
+      Annotation c;
+      computeAnnotation(*x, c);
+      EXPECT_EQ(c.rank, a.rank);
+      EXPECT_EQ(c.offsets, a.offsets);
+      EXPECT_EQ(c.ids, a.ids);
+      ASSERT_EQ(c.pairs.size(), a.pairs.size());
+      for (std::size_t i = 0; i < a.pairs.size(); ++i) {
+        EXPECT_EQ(c.pairs[i].birth_edge, a.pairs[i].birth_edge);
+        EXPECT_EQ(c.pairs[i].death_triangle, a.pairs[i].death_triangle);
+      }
+    }
+    ASSERT_EQ(unsetenv("PCL_LOOPS_DENSE_COLUMN"), 0);
+  }
+}
+
 TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
 {
   struct Case
