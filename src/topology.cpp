@@ -1079,7 +1079,8 @@ makeComponent(const LoopComplex& c,
 ShortLoop
 traceCandidate(const LoopComplex& c, const Component& comp, TreeSearch& ts, const Candidate& cand)
 {
-  // The tree of cand.root must be grown (TreeSearch::run) at least to cand.weight.
+  // The tree of cand.root must be grown (TreeSearch::run) at least to cand.weight / 2
+  // plus the longest edge (then it holds both ends of the closing edge).
   std::vector<int> pu, pv; // local vertex paths to the root
   std::vector<int> eu, ev; // their edges
   for (int x = cand.u; x >= 0; x = ts.parent(x)) {
@@ -2229,7 +2230,12 @@ computeShortestBasis(const LoopComplex& c,
         merged.push_back(std::move(b));
       basis.swap(merged);
     }
-    // Trace the loops: one tree per distinct root, as far as its longest loop.
+    // Trace the loops: one tree per distinct root, as far as its loops' ends reach. A
+    // candidate closes at an edge (u, v) of length l <= the longest edge, with
+    // d(u) + l + d(v) = its weight w and |d(u) - d(v)| <= l: both ends lie within
+    // w / 2 + l / 2 of the root, and the tree up to there is the tree of any larger
+    // radius restricted to it.
+    const double longest_edge = c.edges.empty() ? 0.0 : c.edges.back().length;
     std::vector<std::size_t> by_root(basis.size());
     std::iota(by_root.begin(), by_root.end(), std::size_t(0));
     std::stable_sort(by_root.begin(), by_root.end(), [&](std::size_t a, std::size_t b) {
@@ -2240,7 +2246,7 @@ computeShortestBasis(const LoopComplex& c,
       double reach = 0;
       while (j < by_root.size() && basis[by_root[j]].first.root == basis[by_root[i]].first.root)
         reach = std::max(reach, basis[by_root[j++]].first.weight);
-      ts.run(basis[by_root[i]].first.root, reach, nullptr, nullptr, nullptr);
+      ts.run(basis[by_root[i]].first.root, reach / 2 + longest_edge, nullptr, nullptr, nullptr);
       for (; i < j; ++i) {
         ShortLoop loop = traceCandidate(c, comp, ts, basis[by_root[i]].first);
         loop.component = k;
