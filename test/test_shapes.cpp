@@ -190,6 +190,21 @@ TEST(Shapes, YcbMugHandleLoop)
 
 // The exact search on complexes large enough for its levels, bounds and workers to
 // matter: the same loops for every worker count, and the plain exact method's total.
+/** The same annotation and barcode, entry for entry. */
+static void
+expectSameAnnotation(const Annotation& got, const Annotation& want, const char* what)
+{
+  EXPECT_EQ(got.rank, want.rank) << what;
+  EXPECT_EQ(got.offsets, want.offsets) << what;
+  EXPECT_EQ(got.ids, want.ids) << what;
+  EXPECT_EQ(got.class_birth_edge, want.class_birth_edge) << what;
+  ASSERT_EQ(got.pairs.size(), want.pairs.size()) << what;
+  for (std::size_t i = 0; i < want.pairs.size(); ++i) {
+    EXPECT_EQ(got.pairs[i].birth_edge, want.pairs[i].birth_edge) << what;
+    EXPECT_EQ(got.pairs[i].death_triangle, want.pairs[i].death_triangle) << what;
+  }
+}
+
 TEST(Shapes, AnnotationIsTheSameWithoutClearing)
 {
   // Without the tetrahedra the annotation cannot clear the positive triangles: all of
@@ -209,15 +224,7 @@ TEST(Shapes, AnnotationIsTheSameWithoutClearing)
     computeAnnotation(k, a);
     computeAnnotation(bare, b);
     ASSERT_GT(a.rank, 0) << factor;
-    EXPECT_EQ(b.rank, a.rank);
-    EXPECT_EQ(b.offsets, a.offsets);
-    EXPECT_EQ(b.ids, a.ids);
-    EXPECT_EQ(b.class_birth_edge, a.class_birth_edge);
-    ASSERT_EQ(b.pairs.size(), a.pairs.size());
-    for (std::size_t i = 0; i < a.pairs.size(); ++i) {
-      EXPECT_EQ(b.pairs[i].birth_edge, a.pairs[i].birth_edge);
-      EXPECT_EQ(b.pairs[i].death_triangle, a.pairs[i].death_triangle);
-    }
+    expectSameAnnotation(b, a, "without clearing");
     ShortestBasisOptions o;
     ShortestBasisResult ra, rb;
     computeShortestBasis(k, o, ra);
@@ -231,14 +238,7 @@ TEST(Shapes, AnnotationIsTheSameWithoutClearing)
     for (const LoopComplex* x : {&k, &bare}) {
       Annotation c;
       computeAnnotation(*x, c);
-      EXPECT_EQ(c.rank, a.rank);
-      EXPECT_EQ(c.offsets, a.offsets);
-      EXPECT_EQ(c.ids, a.ids);
-      ASSERT_EQ(c.pairs.size(), a.pairs.size());
-      for (std::size_t i = 0; i < a.pairs.size(); ++i) {
-        EXPECT_EQ(c.pairs[i].birth_edge, a.pairs[i].birth_edge);
-        EXPECT_EQ(c.pairs[i].death_triangle, a.pairs[i].death_triangle);
-      }
+      expectSameAnnotation(c, a, x == &k ? "all columns dense" : "all columns dense, without clearing");
     }
     ASSERT_EQ(unsetenv("PCL_LOOPS_DENSE_COLUMN"), 0);
   }
