@@ -10,6 +10,8 @@
 #include <pcl_loops/impl/workers.hpp>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -36,6 +38,14 @@ constexpr int kTrees = 6;
 /** Classes up to which a level uses several trees and far-cut bounds (each class costs
  *  kTrees - 1 distance runs per level). */
 constexpr int kFarClasses = 64;
+/** Classes up to which a level with corridors keeps per-class bounds for its roots. */
+constexpr int kTrackedBits = 8;
+/** How far past such a level's radius its roots' trees grow (a fraction of it): 0.03
+ *  settled the fewest vertices on the bench's mugs among 0.015, 0.03, 0.05 and 0.1. */
+constexpr double kBoundSlack = 0.03;
+/** Roots per block on such levels: small, so that the bounds of a block reach the
+ *  next soon (the roots go to the workers one by one). */
+constexpr std::size_t kClassRootBlock = 8;
 /** Sparse levels run at radius rho0, 2 rho0, ... up to this many rho0. */
 constexpr double kSparseLevels = 4.5;
 
@@ -57,6 +67,22 @@ runSlices(std::size_t threads, std::size_t n, F&& f)
 {
   const std::size_t t_count = std::max<std::size_t>(1, std::min(threads, n));
   detail::runWorkers(t_count, [&](std::size_t t) { f(t, n * t / t_count, n * (t + 1) / t_count); });
+}
+
+/** f(t, i) for i in [0, n) on up to \a threads workers, each taking the next i as it
+ *  becomes free (for items of very unequal cost; f must not depend on which worker
+ *  runs which item beyond per-worker scratch). */
+template <typename F>
+void
+runDynamic(std::size_t threads, std::size_t n, F&& f)
+{
+  const std::size_t t_count = std::max<std::size_t>(1, std::min(threads, n));
+  std::atomic<std::size_t> next{0};
+  detail::runWorkers(t_count, [&](std::size_t t) {
+    for (std::size_t i = next.fetch_add(1, std::memory_order_relaxed); i < n;
+         i = next.fetch_add(1, std::memory_order_relaxed))
+      f(t, i);
+  });
 }
 
 } // namespace
@@ -462,7 +488,10 @@ public:
         return;
       }
       if (std::memcmp(k, key, w_ * sizeof(Word)) == 0) {
-        if (c.weight < slot.weight)
+        // The lightest, ties by root and edge: the pool does not depend on the order
+        // of the offers (nor on which worker made them).
+        if (c.weight < slot.weight ||
+            (c.weight == slot.weight && (c.root < slot.root || (c.root == slot.root && c.edge < slot.edge))))
           slot = c;
         return;
       }
@@ -684,6 +713,8 @@ public:
   {
     reset();
     best_weight_ = kInf;
+    for (int j = 0; j < track_bits_; ++j)
+      best_bit_[static_cast<std::size_t>(j)] = kInf;
     const std::size_t W = c_.words;
     heap_.clear();
     dist_[static_cast<std::size_t>(root)] = 0.0;
@@ -759,6 +790,10 @@ public:
               cand.edge = e;
               pool->offer(key.data(), cand);
               best_weight_ = std::min(best_weight_, cand.weight);
+              for (Word bits = track_bits_ > 0 ? key[0] : Word(0); bits; bits &= bits - 1) {
+                const std::size_t j = static_cast<std::size_t>(__builtin_ctzll(bits));
+                best_bit_[j] = std::min(best_bit_[j], cand.weight);
+              }
               if (candidates)
                 ++*candidates;
             }
@@ -797,6 +832,22 @@ public:
   bestWeight() const
   {
     return best_weight_;
+  }
+  /** From the next run on, also the lightest candidate with class bit j, for the bits
+   *  j < \a bits of a one-word class space (at most kTrackedBits; 0: off). */
+  void
+  trackBits(int bits)
+  {
+    track_bits_ = bits;
+  }
+  /** The lightest candidate of the last run whose class has bit j (trackBits): by
+   *  Horton's argument from the root, the shortest closed walk through the root with
+   *  bit j when that is at most twice the radius (and, with a corridor, j is one of the
+   *  classes the corridor keeps). */
+  double
+  bestWeightWithBit(int j) const
+  {
+    return best_bit_[static_cast<std::size_t>(j)];
   }
 
   const Word*
@@ -864,6 +915,8 @@ private:
   std::vector<Word> classes_;
   RadixHeap heap_;
   double best_weight_ = kInf;
+  int track_bits_ = 0;
+  std::array<double, kTrackedBits> best_bit_{};
 };
 
 /** Distances from a vertex set, up to a radius (kInf beyond it). */
@@ -1515,6 +1568,8 @@ computeShortestBasis(const LoopComplex& c,
     Component comp = makeComponent(c, ann, comp_vertices[static_cast<std::size_t>(k)],
                                    class_begin[static_cast<std::size_t>(k)], g, global_to_local,
                                    edge_to_local);
+    if (debug && comp.vertices.size() >= 100000)
+      std::fprintf(stderr, "  component of %zu vertices ready, search so far %.1f ms\n", comp.vertices.size(), msSince(t1));
     std::size_t W = comp.words;
     const int nc = static_cast<int>(comp.vertices.size());
     TreeSearch ts(comp);
@@ -1739,6 +1794,8 @@ computeShortestBasis(const LoopComplex& c,
         }
         if (fresh.empty())
           return;
+        if (debug)
+          std::fprintf(stderr, "  farthest-point roots chosen, search so far %.1f ms\n", msSince(t1));
         const std::size_t base = P.size();
         P.resize(base + fresh.size(), std::vector<Word>(static_cast<std::size_t>(nc) * Wq));
         std::vector<CandidatePool> tpools(fresh.size(), CandidatePool(Wq));
@@ -1799,6 +1856,9 @@ computeShortestBasis(const LoopComplex& c,
         }
       std::vector<double> lower_next(static_cast<std::size_t>(nc), 0.0);
       std::vector<double> skip_bound(static_cast<std::size_t>(nc), 0.0);
+      // Per-class bounds of the roots on few-class levels (slot = index in roots).
+      std::vector<int> root_slot(static_cast<std::size_t>(nc), -1);
+      std::vector<double> far_cls, low_cls;
       std::vector<Word> J;                          // classes each root stands for
       // Corridor potentials per class j: D_j^t(x) of its far representatives t,
       // interleaved (far_dist[j][x * far_stride[j] + k]).
@@ -1808,6 +1868,8 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<std::unique_ptr<MultiSourceSearch>> far_searches; // workers 1.. (lazily)
       std::vector<int> block;
       std::vector<std::vector<int>> raised; // per worker: bounds raised in this block
+      std::vector<PrunePotential> pots;     // per worker: the corridor of its root
+      std::vector<std::vector<std::pair<std::size_t, double>>> cls_raised; // per worker: (root slot, class), bound
       struct SupportEdge
       {
         int x, y;
@@ -1961,6 +2023,37 @@ computeShortestBasis(const LoopComplex& c,
         far_dist.assign(static_cast<std::size_t>(gq), {});
         far_stride.assign(static_cast<std::size_t>(gq), 0);
         const bool corridors = K > 1 && gq <= 8;
+        const bool per_class = corridors && gq <= kTrackedBits && Wq == 1;
+        // With per-class bounds each root's tree grows a little past the level's radius:
+        // a root whose walks of some class are all longer than 2 (1 + slack) rho then
+        // shows those of every root within slack rho of it to be longer than 2 rho.
+        const double slack = per_class ? kBoundSlack : 0.0;
+        const double far_radius = rho * (1 + slack);
+        for (int r : roots)
+          root_slot[static_cast<std::size_t>(r)] = -1;
+        if (per_class) {
+          // Spread the roots: sorted (local ids follow space), then in bit-reversed
+          // index order, so that the first blocks sample the whole cover and the bounds
+          // they leave can skip the roots between them.
+          std::sort(roots.begin(), roots.end());
+          std::vector<int> spread;
+          spread.reserve(roots.size());
+          std::size_t bits = 0;
+          while ((std::size_t(1) << bits) < roots.size())
+            ++bits;
+          for (std::size_t i = 0; i < (std::size_t(1) << bits); ++i) {
+            std::size_t rev = 0;
+            for (std::size_t b = 0; b < bits; ++b)
+              rev |= ((i >> b) & 1) << (bits - 1 - b);
+            if (rev < roots.size())
+              spread.push_back(roots[rev]);
+          }
+          roots.swap(spread);
+          for (std::size_t i = 0; i < roots.size(); ++i)
+            root_slot[static_cast<std::size_t>(roots[i])] = static_cast<int>(i);
+          far_cls.assign(roots.size() * static_cast<std::size_t>(gq), kInf);
+          low_cls.assign(roots.size() * static_cast<std::size_t>(gq), 0.0);
+        }
         if (K > 1 && gq <= kFarClasses) {
           for (int r : roots)
             chosen[static_cast<std::size_t>(r)] = 1;
@@ -2008,16 +2101,17 @@ computeShortestBasis(const LoopComplex& c,
                   sources.push_back(se.x);
                   sources.push_back(se.y);
                 }
-              const std::vector<double>& dj = m.run(sources, rho);
+              const std::vector<double>& dj = m.run(sources, far_radius);
               const auto& rj = roots_of[static_cast<std::size_t>(j)];
               task.lb.resize(rj.size());
               for (std::size_t i = 0; i < rj.size(); ++i)
                 task.lb[i] = 2 * dj[static_cast<std::size_t>(rj[i])];
               if (corridors) {
-                // Kept as floats rounded down (beyond rho only "> rho" is known).
+                // Kept as floats rounded down (beyond far_radius only "> far_radius" is
+                // known).
                 task.f.resize(static_cast<std::size_t>(nc));
                 for (std::size_t x = 0; x < task.f.size(); ++x) {
-                  const double dx = std::min(dj[x], rho);
+                  const double dx = std::min(dj[x], far_radius);
                   float fx = static_cast<float>(dx);
                   if (static_cast<double>(fx) > dx)
                     fx = std::nextafter(fx, 0.0f);
@@ -2049,9 +2143,13 @@ computeShortestBasis(const LoopComplex& c,
               }
               far_stride[static_cast<std::size_t>(j)] = cnt;
             }
-            for (int r : rj)
+            for (int r : rj) {
               skip_bound[static_cast<std::size_t>(r)] =
                   std::min(skip_bound[static_cast<std::size_t>(r)], lbj[static_cast<std::size_t>(r)]);
+              if (per_class)
+                far_cls[static_cast<std::size_t>(root_slot[static_cast<std::size_t>(r)]) * static_cast<std::size_t>(gq) +
+                        static_cast<std::size_t>(j)] = lbj[static_cast<std::size_t>(r)];
+            }
           }
         }
         if (debug)
@@ -2066,28 +2164,62 @@ computeShortestBasis(const LoopComplex& c,
         // do not depend on how many workers share them.
         std::fill(lower.begin(), lower.end(), 0.0);
         const int nthreads = parallel ? workers : 1;
-        for (std::size_t b0 = 0; b0 < roots.size(); b0 += kRootBlock) {
+        std::size_t root_block = per_class ? kClassRootBlock : kRootBlock;
+        // The slack pays where many roots have no walk of their classes up to the
+        // grown radius (their bounds skip their neighbours); where the roots' walks are
+        // all about 2 rho long (a torus's meridians), it only widens their trees: it is
+        // dropped for the rest of the level once half of 16 or more searched roots did
+        // not reach past 2 (1 + slack / 4) rho.
+        bool slack_on = slack > 0;
+        std::size_t pc_searched = 0, pc_useful = 0;
+        for (std::size_t b0 = 0, b1 = 0; b0 < roots.size(); b0 = b1) {
+          b1 = std::min(roots.size(), b0 + root_block);
           block.clear();
-          for (std::size_t i = b0; i < std::min(roots.size(), b0 + kRootBlock); ++i) {
+          for (std::size_t i = b0; i < b1; ++i) {
             const int r = roots[i];
             if (lower[static_cast<std::size_t>(r)] > 2 * radius)
               ++out.stats.skipped_roots;
             else if (skip_bound[static_cast<std::size_t>(r)] > 2 * radius)
               ++out.stats.far_skipped_roots;
+            else if (per_class) {
+              // Needed only if some class j of r may still have a walk through r of
+              // length <= 2 radius: neither its far-cut bound nor its lower bound rules
+              // that out.
+              const std::size_t s0 = static_cast<std::size_t>(root_slot[static_cast<std::size_t>(r)]) * static_cast<std::size_t>(gq);
+              bool needed = false;
+              for (Word bits = J[static_cast<std::size_t>(r)]; bits && !needed; bits &= bits - 1) {
+                const std::size_t j = static_cast<std::size_t>(__builtin_ctzll(bits));
+                needed = std::max(far_cls[s0 + j], low_cls[s0 + j]) <= 2 * radius;
+              }
+              if (needed)
+                block.push_back(r);
+              else
+                ++out.stats.class_skipped_roots;
+            }
             else
               block.push_back(r);
           }
           if (block.empty())
             continue;
           const double block_radius = radius;
+          const double search_radius = radius * (1 + (slack_on ? slack : 0.0));
           std::vector<CandidatePool> lpools(static_cast<std::size_t>(nthreads), CandidatePool(Wq));
           raised.resize(static_cast<std::size_t>(nthreads));
+          cls_raised.resize(static_cast<std::size_t>(nthreads));
+          std::vector<std::size_t> useful_t(static_cast<std::size_t>(nthreads), 0);
+          pots.resize(static_cast<std::size_t>(nthreads));
           std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
-          runSlices(static_cast<std::size_t>(nthreads), block.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
+          // Roots to the workers as they become free (their trees differ in size by
+          // orders of magnitude); the pools keep the lightest candidate per class with
+          // a fixed tie order and the bounds merge by maximum, so nothing depends on
+          // which worker ran which root.
+          for (int t = 0; t < nthreads; ++t)
+            (t == 0 ? ts : *helpers[static_cast<std::size_t>(t) - 1]).trackBits(per_class ? gq : 0);
+          runDynamic(static_cast<std::size_t>(nthreads), block.size(), [&](std::size_t t, std::size_t i) {
             TreeSearch& tt = t == 0 ? ts : *helpers[t - 1];
             std::vector<double>& low = t == 0 ? lower_next : helper_lower[t - 1];
-            PrunePotential pot;
-            for (std::size_t i = b; i < e; ++i) {
+            PrunePotential& pot = pots[t];
+            {
               const int r = block[i];
               // The corridor of r: classes J(r), each with its far representatives.
               pot.groups.clear();
@@ -2107,11 +2239,42 @@ computeShortestBasis(const LoopComplex& c,
                   pot.at_root.push_back(static_cast<double>(fj[static_cast<std::size_t>(r) * cnt + k]));
               }
               const bool use_pot = !pot.groups.empty() && !empty_group;
-              settled_t[t] += tt.run(r, kInf, &lpools[t], &block_radius, &cand_t[t], use_pot ? &pot : nullptr);
+              settled_t[t] += tt.run(r, kInf, &lpools[t], &search_radius, &cand_t[t], use_pot ? &pot : nullptr);
+              if (per_class) {
+                // Per class j of r: s_j = the shortest walk through r with bit j, or
+                // "> 2 search_radius" when there is none that short. A walk through q
+                // with bit j and a detour to r and back is one through r, so q's are at
+                // least s_j - 2 d(r, q) long: > 2 block_radius for the roots q closer
+                // than (s_j - 2 block_radius) / 2 (settled in that order).
+                bool useful = false;
+                for (Word bits = J[static_cast<std::size_t>(r)]; bits; bits &= bits - 1) {
+                  const int j = __builtin_ctzll(bits);
+                  double sj = tt.bestWeightWithBit(j);
+                  if (!(sj <= 2 * search_radius))
+                    sj = 2 * search_radius;
+                  const double reach = (sj - 2 * block_radius) / 2;
+                  useful |= reach > block_radius * slack / 4;
+                  if (!(reach > 0))
+                    continue;
+                  for (int q : tt.settledOrder()) {
+                    const double dq = tt.dist(q);
+                    if (!(dq < reach))
+                      break;
+                    const int sq = root_slot[static_cast<std::size_t>(q)];
+                    if (sq < 0)
+                      continue;
+                    const std::size_t at = static_cast<std::size_t>(sq) * static_cast<std::size_t>(gq) + static_cast<std::size_t>(j);
+                    const double lb = sj - 2 * dq;
+                    if (lb > low_cls[at])
+                      cls_raised[t].emplace_back(at, lb);
+                  }
+                }
+                useful_t[t] += useful;
+              }
               // With a corridor, the lightest candidate is the shortest walk through r
               // only when r stands for every class.
               const double sr = use_pot && !all_classes ? kInf : tt.bestWeight();
-              if (sr <= 2 * block_radius)
+              if (sr <= 2 * search_radius)
                 for (int q : tt.settledOrder()) {
                   const double lb = sr - 2 * tt.dist(q);
                   if (lb > low[static_cast<std::size_t>(q)]) {
@@ -2131,8 +2294,19 @@ computeShortestBasis(const LoopComplex& c,
             for (int q : raised[t])
               lower[static_cast<std::size_t>(q)] = std::max(lower[static_cast<std::size_t>(q)], low[static_cast<std::size_t>(q)]);
             raised[t].clear();
+            for (const auto& up : cls_raised[t])
+              low_cls[up.first] = std::max(low_cls[up.first], up.second);
+            cls_raised[t].clear();
+            pc_useful += useful_t[t];
           }
           out.stats.phase2_roots += block.size();
+          pc_searched += block.size();
+          if (slack_on && pc_searched >= 16 && 2 * pc_useful < pc_searched) {
+            // Without the slack no detour bound reaches past a root: large blocks again
+            // (fewer waits for a block's slowest root).
+            slack_on = false;
+            root_block = kRootBlock;
+          }
           basis = greedyBasis(pool, Wq, gq);
           L = basis.back().first.weight;
           radius = std::min(rho, L / 2);
@@ -2143,9 +2317,10 @@ computeShortestBasis(const LoopComplex& c,
         rho = std::min(rho, L / 2);
         const double certified_length = 2 * rho;
         if (debug)
-          std::fprintf(stderr, "  level %zu: rho %.4g, g %d, support %zu, roots %zu (skipped so far %zu, far %zu), L %.4g, %.1f ms\n",
+          std::fprintf(stderr, "  level %zu: rho %.4g, g %d, support %zu, roots %zu (skipped so far %zu, far %zu, per class %zu), settled so far %zu, L %.4g, %.1f ms\n",
                        out.stats.levels, rho, gq, support.size(), roots.size(),
-                       out.stats.skipped_roots, out.stats.far_skipped_roots, L, msSince(t1));
+                       out.stats.skipped_roots, out.stats.far_skipped_roots, out.stats.class_skipped_roots,
+                       out.stats.settled_vertices, L, msSince(t1));
         if (certified_length >= L) {
           for (const auto& b : basis)
             accepted.push_back(b.first);

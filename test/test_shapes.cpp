@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <random>
 
 using namespace pcl_loops;
 
@@ -292,5 +293,66 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
         EXPECT_EQ(r.loops[i].length, first[i].length);
       }
     }
+  }
+}
+
+// A torus whose tube narrows to half and widens to 1.5 times its mean radius: its
+// meridians range from 0.94 to 2.83 long, so on the level that certifies the shortest one
+// most roots on the meridian class's cut have no loop near the level's radius, and the
+// per-class detour bounds skip their neighbours. The basis must be the plain method's,
+// the same for every worker count, and the bounds must have skipped some roots.
+TEST(Shapes, PerClassBoundsSkipRootsAndKeepTheBasisExact)
+{
+  const double R = 1.0, r0 = 0.3;
+  auto tube = [&](double u) { return r0 * (1.0 + 0.5 * std::cos(u)); };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Cloud::Ptr cloud(new Cloud);
+  const double wmax = 1.5 * r0 * (R + 1.5 * r0);
+  while (cloud->size() < 3000) {
+    // Rejection by the area density r(u) (R + r(u) cos v) (the tube's slope neglected).
+    const double u = 2 * M_PI * unit(rng), v = 2 * M_PI * unit(rng);
+    const double r = tube(u);
+    if (unit(rng) * wmax > r * (R + r * std::cos(v)))
+      continue;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>((R + r * std::cos(v)) * std::cos(u)),
+                                   static_cast<float>((R + r * std::cos(v)) * std::sin(u)),
+                                   static_cast<float>(r * std::sin(v))));
+  }
+  DelaunayRefine<pcl::PointXYZ> refine;
+  refine.setInputCloud(cloud);
+  refine.setMaxEdgeLength(8.0 * spacingOf(*cloud));
+  LoopComplex k;
+  ASSERT_TRUE(refine.compute(k)) << refine.getLastError();
+
+  ShortestBasisOptions plain;
+  plain.pruning = false;
+  plain.threads = 1;
+  ShortestBasisResult ref;
+  computeShortestBasis(k, plain, ref);
+  ASSERT_EQ(ref.rank, 2);
+  ASSERT_EQ(ref.loops.size(), 2u);
+  // The shortest loop is a meridian of the thin side (2 pi r0 / 2 = 0.94 on the smooth
+  // surface; shorter here, where K_d's chords cut across a tube 0.15 in radius).
+  EXPECT_LT(ref.loops[0].length, M_PI * r0 * 1.02);
+  EXPECT_GT(ref.loops[0].length, 0.6 * M_PI * r0);
+
+  std::vector<ShortLoop> first;
+  for (int threads : {1, 2, 3}) {
+    ShortestBasisOptions o;
+    o.threads = threads;
+    o.parallel_min_vertices = 0;
+    ShortestBasisResult res;
+    computeShortestBasis(k, o, res);
+    ASSERT_EQ(res.loops.size(), ref.loops.size()) << threads << " workers";
+    for (std::size_t i = 0; i < ref.loops.size(); ++i)
+      EXPECT_NEAR(res.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << threads << " workers, loop " << i;
+    EXPECT_GT(res.stats.class_skipped_roots, 0u) << threads << " workers";
+    if (threads == 1) {
+      first = res.loops;
+      continue;
+    }
+    for (std::size_t i = 0; i < first.size(); ++i)
+      EXPECT_EQ(res.loops[i].edges, first[i].edges) << threads << " workers, loop " << i;
   }
 }

@@ -114,6 +114,10 @@ struct ShortestBasisStats
   /** \brief Roots skipped by the far-cut bound (distance to another representative's
    *  support of every class they stand for). */
   std::size_t far_skipped_roots = 0;
+  /** \brief Roots skipped on few-class levels by per-class bounds: for each class they
+   *  stand for, the far-cut bound or a detour bound from a nearby root's tree (grown a
+   *  little past the level's radius) shows its walks to be longer than the level needs. */
+  std::size_t class_skipped_roots = 0;
   std::size_t settled_vertices = 0;
   std::size_t candidates = 0;
   double annotation_ms = 0.0;
