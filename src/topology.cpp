@@ -964,6 +964,20 @@ private:
   RadixHeap heap_;
 };
 
+/** The next level's radius after one of radius \a rho whose first uncertified loop
+ *  weighs \a w_next (an upper bound), \a L the longest loop's upper bound. With many
+ *  classes left, at least doubling keeps the levels few. With a few left (\a few_left),
+ *  w_next / 2 (which certifies that loop at least) when that is within 6 rho, else
+ *  4 rho: w_next may be a poor upper bound (a long candidate of a class whose shortest
+ *  loop is small), and a level's cost grows with its radius, while a small-radius level
+ *  is cheap (the far-cut bound skips the long classes' roots). */
+double
+nextLevelRadius(double rho, double w_next, double L, bool few_left)
+{
+  return std::min(L / 2, few_left ? (w_next / 2 <= 6.0 * rho ? w_next / 2 : 4.0 * rho)
+                                  : std::max(w_next / 2, 2.0 * rho));
+}
+
 /** Greedy vertex cover of \a edges: repeatedly takes the vertex with most uncovered
  *  edges. \a deg holds the edge count per vertex (destroyed), \a mark is scratch. */
 std::vector<int>
@@ -1880,6 +1894,8 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<int> pick;                           // per class: its thinnest tree
       std::vector<std::vector<Word>> support_mask;     // per support edge: its classes
       int supports_valid_for_K = -1;                   // -1: to be computed
+      bool far_cache_valid = false;   // the far cuts (and per-class bounds) of the last level serve again
+      double far_cache_radius = 0.0;  // their radius
       while (true) {
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
@@ -1896,6 +1912,7 @@ computeShortestBasis(const LoopComplex& c,
         // and added no tree reuses them; only the far-cut bounds (radius rho) are new.
         if (supports_valid_for_K != K) {
           supports_valid_for_K = K;
+          far_cache_valid = false;
           support.clear();
           std::fill(sdeg.begin(), sdeg.end(), 0);
           // Supports of every tree's representatives: (x, y, a'_t(x y)) for a'_t != 0.
@@ -2018,20 +2035,34 @@ computeShortestBasis(const LoopComplex& c,
         // 2 d(r, ends of that support). J(r) = classes of the support edges r covers;
         // sb(r) = min over j in J(r) of the best such bound: if sb(r) > 2 radius, every
         // walk through r that this level needs r for is longer than 2 radius.
-        std::fill(skip_bound.begin(), skip_bound.end(), 0.0);
-        J.assign(K > 1 ? static_cast<std::size_t>(nc) * Wq : 0, 0);
-        far_dist.assign(static_cast<std::size_t>(gq), {});
-        far_stride.assign(static_cast<std::size_t>(gq), 0);
         const bool corridors = K > 1 && gq <= 8;
         const bool per_class = corridors && gq <= kTrackedBits && Wq == 1;
         // With per-class bounds each root's tree grows a little past the level's radius:
         // a root whose walks of some class are all longer than 2 (1 + slack) rho then
         // shows those of every root within slack rho of it to be longer than 2 rho.
         const double slack = per_class ? kBoundSlack : 0.0;
-        const double far_radius = rho * (1 + slack);
-        for (int r : roots)
-          root_slot[static_cast<std::size_t>(r)] = -1;
-        if (per_class) {
+        // On few-class levels whose lightest uncertified candidate is longer than they
+        // can certify (so that, unless a shorter loop turns up, they certify nothing),
+        // the far cuts look ahead to the radius the next level will then have: that
+        // level has the same supports and takes them (and the per-class bounds) over.
+        const double far_needed = rho * (1 + slack);
+        const bool far_reuse = per_class && far_cache_valid && far_cache_radius >= far_needed;
+        double far_radius = far_needed;
+        if (far_reuse)
+          far_radius = far_cache_radius;
+        else if (per_class && !basis.empty() && basis.front().first.weight > 2 * far_needed) {
+          const double next_rho = nextLevelRadius(rho, basis.front().first.weight, L, true);
+          far_radius = std::max(far_needed, next_rho * (1 + slack));
+        }
+        if (!far_reuse) {
+          std::fill(skip_bound.begin(), skip_bound.end(), 0.0);
+          J.assign(K > 1 ? static_cast<std::size_t>(nc) * Wq : 0, 0);
+          far_dist.assign(static_cast<std::size_t>(gq), {});
+          far_stride.assign(static_cast<std::size_t>(gq), 0);
+          for (int r : roots)
+            root_slot[static_cast<std::size_t>(r)] = -1;
+        }
+        if (per_class && !far_reuse) {
           // Spread the roots: sorted (local ids follow space), then in bit-reversed
           // index order, so that the first blocks sample the whole cover and the bounds
           // they leave can skip the roots between them.
@@ -2054,7 +2085,11 @@ computeShortestBasis(const LoopComplex& c,
           far_cls.assign(roots.size() * static_cast<std::size_t>(gq), kInf);
           low_cls.assign(roots.size() * static_cast<std::size_t>(gq), 0.0);
         }
-        if (K > 1 && gq <= kFarClasses) {
+        if (!far_reuse)
+          far_cache_valid = false;
+        if (K > 1 && gq <= kFarClasses && !far_reuse) {
+          far_cache_valid = per_class;
+          far_cache_radius = far_radius;
           for (int r : roots)
             chosen[static_cast<std::size_t>(r)] = 1;
           for (std::size_t k = 0; k < support.size(); ++k)
@@ -2332,14 +2367,8 @@ computeShortestBasis(const LoopComplex& c,
         while (next < basis.size() && basis[next].first.weight <= certified_length)
           ++next;
         const double w_next = next < basis.size() ? basis[next].first.weight : L;
-        // With many classes left, at least doubling keeps the levels few. With a few
-        // left, w_next / 2 (which certifies that loop at least) when that is within 6 rho,
-        // else 4 rho: w_next may be a poor upper bound (a long candidate of a class whose
-        // shortest loop is small), and a level's cost grows with its radius, while a
-        // small-radius level is cheap (the far-cut bound skips the long classes' roots).
         const bool few_left = gq - static_cast<int>(next) <= 16;
-        rho = std::min(L / 2, few_left ? (w_next / 2 <= 6.0 * rho ? w_next / 2 : 4.0 * rho)
-                                       : std::max(w_next / 2, 2.0 * rho));
+        rho = nextLevelRadius(rho, w_next, L, few_left);
         if (next == 0)
           continue;
         for (std::size_t i = 0; i < next; ++i)
