@@ -1082,7 +1082,8 @@ makeComponent(const LoopComplex& c,
               int class_begin,
               int g,
               std::vector<int>& global_to_local,
-              std::vector<int>& edge_to_local)
+              std::vector<int>& edge_to_local,
+              std::size_t workers)
 {
   Component comp;
   // Local order along a Z-order (Morton) curve of the positions: neighbours in space are
@@ -1095,20 +1096,27 @@ makeComponent(const LoopComplex& c,
   for (std::size_t i = 0; i < ordered.size(); ++i)
     global_to_local[static_cast<std::size_t>(ordered[i])] = static_cast<int>(i);
   comp.offsets.assign(ordered.size() + 1, 0);
-  // Local edge ids in global filtration order for determinism.
-  std::vector<int> edges;
+  // Local edge ids in global filtration order for determinism. A component whose
+  // degrees add up to twice the complex's edges has them all: 0..E-1 then.
+  std::size_t degree_sum = 0;
   for (int v : ordered)
-    for (int i = c.adjacency_offsets[static_cast<std::size_t>(v)];
-         i < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++i) {
-      const int e = c.adjacency_edges[static_cast<std::size_t>(i)];
-      if (c.edges[static_cast<std::size_t>(e)].u == v)
-        edges.push_back(e);
-    }
-  // (A component with every edge of the complex has them all: already 0..E-1 then.)
-  if (edges.size() != c.edges.size())
-    std::sort(edges.begin(), edges.end());
-  else
+    degree_sum += static_cast<std::size_t>(c.adjacency_offsets[static_cast<std::size_t>(v) + 1] -
+                                           c.adjacency_offsets[static_cast<std::size_t>(v)]);
+  std::vector<int> edges;
+  if (degree_sum == 2 * c.edges.size()) {
+    edges.resize(c.edges.size());
     std::iota(edges.begin(), edges.end(), 0);
+  }
+  else {
+    for (int v : ordered)
+      for (int i = c.adjacency_offsets[static_cast<std::size_t>(v)];
+           i < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++i) {
+        const int e = c.adjacency_edges[static_cast<std::size_t>(i)];
+        if (c.edges[static_cast<std::size_t>(e)].u == v)
+          edges.push_back(e);
+      }
+    std::sort(edges.begin(), edges.end());
+  }
   for (std::size_t le = 0; le < edges.size(); ++le)
     edge_to_local[static_cast<std::size_t>(edges[le])] = static_cast<int>(le);
   comp.edge_global = edges;
@@ -1126,18 +1134,22 @@ makeComponent(const LoopComplex& c,
                                                c.adjacency_offsets[static_cast<std::size_t>(v)]);
   }
   comp.arcs.resize(static_cast<std::size_t>(comp.offsets.back()));
-  for (std::size_t lv = 0; lv < ordered.size(); ++lv) {
-    const int v = ordered[lv];
-    int k = comp.offsets[lv];
-    for (int i = c.adjacency_offsets[static_cast<std::size_t>(v)];
-         i < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++i, ++k) {
-      const int e = c.adjacency_edges[static_cast<std::size_t>(i)];
-      const int w = c.otherEnd(e, v);
-      comp.arcs[static_cast<std::size_t>(k)].to = global_to_local[static_cast<std::size_t>(w)];
-      comp.arcs[static_cast<std::size_t>(k)].edge = edge_to_local[static_cast<std::size_t>(e)];
-      comp.arcs[static_cast<std::size_t>(k)].len = c.edges[static_cast<std::size_t>(e)].length;
+  // Random reads of the global arrays (memory-bound): slices of the vertices on the
+  // workers, each writing its own arcs.
+  runSlices(ordered.size() >= 65536 ? workers : 1, ordered.size(), [&](std::size_t, std::size_t b, std::size_t e_end) {
+    for (std::size_t lv = b; lv < e_end; ++lv) {
+      const int v = ordered[lv];
+      int k = comp.offsets[lv];
+      for (int i = c.adjacency_offsets[static_cast<std::size_t>(v)];
+           i < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++i, ++k) {
+        const int e = c.adjacency_edges[static_cast<std::size_t>(i)];
+        const int w = c.otherEnd(e, v);
+        comp.arcs[static_cast<std::size_t>(k)].to = global_to_local[static_cast<std::size_t>(w)];
+        comp.arcs[static_cast<std::size_t>(k)].edge = edge_to_local[static_cast<std::size_t>(e)];
+        comp.arcs[static_cast<std::size_t>(k)].len = c.edges[static_cast<std::size_t>(e)].length;
+      }
     }
-  }
+  });
   comp.refreshNonzero();
   return comp;
 }
@@ -1581,7 +1593,7 @@ computeShortestBasis(const LoopComplex& c,
     ++out.stats.components_with_loops;
     Component comp = makeComponent(c, ann, comp_vertices[static_cast<std::size_t>(k)],
                                    class_begin[static_cast<std::size_t>(k)], g, global_to_local,
-                                   edge_to_local);
+                                   edge_to_local, static_cast<std::size_t>(workers));
     if (debug && comp.vertices.size() >= 100000)
       std::fprintf(stderr, "  component of %zu vertices ready, search so far %.1f ms\n", comp.vertices.size(), msSince(t1));
     std::size_t W = comp.words;
@@ -2029,6 +2041,8 @@ computeShortestBasis(const LoopComplex& c,
           // covers most uncovered support edges). Both ends of an edge lie on every cycle
           // through it, so either end serves as its root.
           roots = vertexCover(support, sdeg, chosen);
+          if (debug)
+            std::fprintf(stderr, "    supports: search so far %.1f ms\n", msSince(t1));
         }
         // Far-cut bounds. A closed walk with bit j contains an edge of the support of
         // bit j of every tree's representative, so through root r it is at least
