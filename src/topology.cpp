@@ -1884,6 +1884,7 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<double> skip_bound(static_cast<std::size_t>(nc), 0.0);
       // Per-class bounds of the roots on few-class levels (slot = index in roots).
       std::vector<int> root_slot(static_cast<std::size_t>(nc), -1);
+      std::vector<int> slotted; // the vertices with a slot
       std::vector<double> far_cls, low_cls;
       std::vector<Word> J;                          // classes each root stands for
       // Corridor potentials per class j: D_j^t(x) of its far representatives t,
@@ -2073,8 +2074,10 @@ computeShortestBasis(const LoopComplex& c,
           J.assign(K > 1 ? static_cast<std::size_t>(nc) * Wq : 0, 0);
           far_dist.assign(static_cast<std::size_t>(gq), {});
           far_stride.assign(static_cast<std::size_t>(gq), 0);
-          for (int r : roots)
+          // (The roots may be new since the slots were given: the slotted list.)
+          for (int r : slotted)
             root_slot[static_cast<std::size_t>(r)] = -1;
+          slotted.clear();
         }
         if (per_class && !far_reuse) {
           // Spread the roots: sorted (local ids follow space), then in bit-reversed
@@ -2096,6 +2099,7 @@ computeShortestBasis(const LoopComplex& c,
           roots.swap(spread);
           for (std::size_t i = 0; i < roots.size(); ++i)
             root_slot[static_cast<std::size_t>(roots[i])] = static_cast<int>(i);
+          slotted = roots;
           far_cls.assign(roots.size() * static_cast<std::size_t>(gq), kInf);
           low_cls.assign(roots.size() * static_cast<std::size_t>(gq), 0.0);
         }
