@@ -245,6 +245,49 @@ TEST(Shapes, AnnotationIsTheSameWithoutClearing)
   }
 }
 
+/** The exact search on \a k with 1, 2 and 3 workers against the plain method's result
+ *  \a ref: the same rank, the same total length (1e-9) and loop by loop the same lengths
+ *  (every shortest basis of a matroid has the same sorted weights), and the same loops
+ *  for every worker count. Returns the runs' stats. */
+static std::vector<ShortestBasisStats>
+expectPlainBasisForEveryWorkerCount(const LoopComplex& k, const ShortestBasisResult& ref, const std::string& where)
+{
+  double ref_total = 0;
+  for (const auto& l : ref.loops)
+    ref_total += l.length;
+  std::vector<ShortLoop> first;
+  std::vector<ShortestBasisStats> stats;
+  for (int threads : {1, 2, 3}) {
+    ShortestBasisOptions o;
+    o.threads = threads;
+    o.parallel_min_vertices = 0;
+    ShortestBasisResult r;
+    computeShortestBasis(k, o, r);
+    stats.push_back(r.stats);
+    const std::string run = where + ", " + std::to_string(threads) + " workers";
+    EXPECT_EQ(r.rank, ref.rank) << run;
+    if (r.loops.size() != ref.loops.size()) {
+      ADD_FAILURE() << run << ": " << r.loops.size() << " loops, plain " << ref.loops.size();
+      continue;
+    }
+    double total = 0;
+    for (std::size_t i = 0; i < r.loops.size(); ++i) {
+      total += r.loops[i].length;
+      EXPECT_NEAR(r.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << run << ", loop " << i;
+    }
+    EXPECT_NEAR(total, ref_total, 1e-9 * ref_total) << run;
+    if (threads == 1) {
+      first = r.loops;
+      continue;
+    }
+    for (std::size_t i = 0; i < first.size(); ++i) {
+      EXPECT_EQ(r.loops[i].edges, first[i].edges) << run << ", loop " << i;
+      EXPECT_EQ(r.loops[i].length, first[i].length) << run << ", loop " << i;
+    }
+  }
+  return stats;
+}
+
 TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
 {
   struct Case
@@ -267,32 +310,7 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
     ShortestBasisResult ref;
     computeShortestBasis(k, plain, ref);
     ASSERT_GT(ref.rank, 0) << where;
-    double ref_total = 0;
-    for (const auto& l : ref.loops)
-      ref_total += l.length;
-
-    std::vector<ShortLoop> first;
-    for (int threads : {1, 2, 3}) {
-      ShortestBasisOptions o;
-      o.threads = threads;
-      o.parallel_min_vertices = 0;
-      ShortestBasisResult r;
-      computeShortestBasis(k, o, r);
-      ASSERT_EQ(r.rank, ref.rank) << where;
-      ASSERT_EQ(r.loops.size(), ref.loops.size()) << where;
-      double total = 0;
-      for (const auto& l : r.loops)
-        total += l.length;
-      EXPECT_NEAR(total, ref_total, 1e-9 * ref_total) << where << ", " << threads << " workers";
-      if (threads == 1) {
-        first = r.loops;
-        continue;
-      }
-      for (std::size_t i = 0; i < first.size(); ++i) {
-        EXPECT_EQ(r.loops[i].edges, first[i].edges) << where << ", loop " << i << ", " << threads << " workers";
-        EXPECT_EQ(r.loops[i].length, first[i].length);
-      }
-    }
+    expectPlainBasisForEveryWorkerCount(k, ref, where);
   }
 }
 
@@ -337,22 +355,7 @@ TEST(Shapes, PerClassBoundsSkipRootsAndKeepTheBasisExact)
   EXPECT_LT(ref.loops[0].length, M_PI * r0 * 1.02);
   EXPECT_GT(ref.loops[0].length, 0.6 * M_PI * r0);
 
-  std::vector<ShortLoop> first;
-  for (int threads : {1, 2, 3}) {
-    ShortestBasisOptions o;
-    o.threads = threads;
-    o.parallel_min_vertices = 0;
-    ShortestBasisResult res;
-    computeShortestBasis(k, o, res);
-    ASSERT_EQ(res.loops.size(), ref.loops.size()) << threads << " workers";
-    for (std::size_t i = 0; i < ref.loops.size(); ++i)
-      EXPECT_NEAR(res.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << threads << " workers, loop " << i;
-    EXPECT_GT(res.stats.class_skipped_roots, 0u) << threads << " workers";
-    if (threads == 1) {
-      first = res.loops;
-      continue;
-    }
-    for (std::size_t i = 0; i < first.size(); ++i)
-      EXPECT_EQ(res.loops[i].edges, first[i].edges) << threads << " workers, loop " << i;
-  }
+  const auto stats = expectPlainBasisForEveryWorkerCount(k, ref, "varying tube");
+  for (std::size_t i = 0; i < stats.size(); ++i)
+    EXPECT_GT(stats[i].class_skipped_roots, 0u) << "run " << i;
 }
