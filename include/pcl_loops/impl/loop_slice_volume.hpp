@@ -245,7 +245,9 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
   // the whole arrays) and buffers.
   struct Scratch
   {
-    std::vector<int> slab_stamp, comp_stamp, escape_stamp;
+    // One stamp per vertex: seen by the current query (in the component, outside the
+    // slab, or in the slab beyond the ball: each is only ever tested for "seen").
+    std::vector<int> seen_stamp;
     int stamp = 0;
     pcl::Indices nn_indices;
     std::vector<float> nn_sqr;
@@ -266,9 +268,7 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
     };
     const detail::LoopSample& smp = task.smp;
     const int k = task.k;
-    std::vector<int>& slab_stamp = sc.slab_stamp;
-    std::vector<int>& comp_stamp = sc.comp_stamp;
-    std::vector<int>& escape_stamp = sc.escape_stamp;
+    std::vector<int>& seen_stamp = sc.seen_stamp;
     int& stamp = sc.stamp;
     pcl::Indices& nn_indices = sc.nn_indices;
     std::vector<float>& nn_sqr = sc.nn_sqr;
@@ -389,7 +389,7 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
     // Breadth-first over the local copy (local ids; stamps are per local id).
     const int ls = lg.to_local[static_cast<std::size_t>(seed)];
     queue.push_back(ls);
-    comp_stamp[static_cast<std::size_t>(ls)] = stamp;
+    seen_stamp[static_cast<std::size_t>(ls)] = stamp;
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const int v = queue[head];
       const Eigen::Vector3d& xv = lg.pos[static_cast<std::size_t>(v)];
@@ -421,19 +421,16 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
       for (int j = b; j < e; ++j) {
         const int w = lg.nbr[static_cast<std::size_t>(j)];
         const std::size_t ws = static_cast<std::size_t>(w);
-        if (comp_stamp[ws] == stamp || escape_stamp[ws] == stamp || slab_stamp[ws] == stamp)
+        if (seen_stamp[ws] == stamp)
           continue;
+        seen_stamp[ws] = stamp;
         const Eigen::Vector3d dw = lg.pos[ws] - P;
-        if (!(std::abs(dw.dot(TP)) <= half)) {
-          slab_stamp[ws] = stamp; // seen, outside the slab
-          continue;
-        }
+        if (!(std::abs(dw.dot(TP)) <= half))
+          continue; // outside the slab
         if (!(dw.norm() <= radius)) {
-          escape_stamp[ws] = stamp; // in the slab, but outside the ball
-          escapes.push_back(lg.to_global[ws]);
+          escapes.push_back(lg.to_global[ws]); // in the slab, but outside the ball
           continue;
         }
-        comp_stamp[ws] = stamp;
         queue.push_back(w);
       }
     }
@@ -517,9 +514,7 @@ pcl_loops::LoopSliceVolume<PointT>::compute(std::vector<LoopVolume>& volumes)
   const std::size_t workers = std::min(detail::workerCount(threads_), tasks.size() / 4 + 1);
   auto run_range = [&](std::size_t w) {
     Scratch sc;
-    sc.slab_stamp.assign(static_cast<std::size_t>(nv), -1);
-    sc.comp_stamp.assign(static_cast<std::size_t>(nv), -1);
-    sc.escape_stamp.assign(static_cast<std::size_t>(nv), -1);
+    sc.seen_stamp.assign(static_cast<std::size_t>(nv), -1);
     for (std::size_t i = w; i < tasks.size(); i += workers) // interleaved: neighbours cost alike
       made[i] = run_task(tasks[i], sc, results[i]) ? 1 : 0;
   };
