@@ -2103,8 +2103,7 @@ computeShortestBasis(const LoopComplex& c,
           far_cls.assign(roots.size() * static_cast<std::size_t>(gq), kInf);
           low_cls.assign(roots.size() * static_cast<std::size_t>(gq), 0.0);
         }
-        if (!far_reuse)
-          far_cache_valid = false;
+        far_cache_valid = far_reuse; // reused ones stay valid; new ones below
         if (K > 1 && gq <= kFarClasses && !far_reuse) {
           far_cache_valid = per_class;
           far_cache_radius = far_radius;
@@ -2272,70 +2271,68 @@ computeShortestBasis(const LoopComplex& c,
             TreeSearch& tt = t == 0 ? ts : *helpers[t - 1];
             std::vector<double>& low = t == 0 ? lower_next : helper_lower[t - 1];
             PrunePotential& pot = pots[t];
-            {
-              const int r = block[i];
-              // The corridor of r: classes J(r), each with its far representatives.
-              pot.groups.clear();
-              pot.at_root.clear();
-              bool all_classes = true;
-              bool empty_group = false;
-              for (int j = 0; j < gq && corridors; ++j) {
-                const bool in = (J[static_cast<std::size_t>(r) * Wq + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1;
-                all_classes &= in;
-                if (!in)
-                  continue;
-                const std::size_t cnt = far_stride[static_cast<std::size_t>(j)];
-                const float* fj = far_dist[static_cast<std::size_t>(j)].data();
-                empty_group |= cnt == 0;
-                pot.groups.push_back({fj, cnt, pot.at_root.size()});
-                for (std::size_t k = 0; k < cnt; ++k)
-                  pot.at_root.push_back(static_cast<double>(fj[static_cast<std::size_t>(r) * cnt + k]));
-              }
-              const bool use_pot = !pot.groups.empty() && !empty_group;
-              settled_t[t] += tt.run(r, kInf, &lpools[t], &search_radius, &cand_t[t], use_pot ? &pot : nullptr);
-              if (per_class) {
-                // Per class j of r: s_j = the shortest walk through r with bit j, or
-                // "> 2 search_radius" when there is none that short. A walk through q
-                // with bit j and a detour to r and back is one through r, so q's are at
-                // least s_j - 2 d(r, q) long: > 2 block_radius for the roots q closer
-                // than (s_j - 2 block_radius) / 2 (settled in that order).
-                bool useful = false;
-                for (Word bits = J[static_cast<std::size_t>(r)]; bits; bits &= bits - 1) {
-                  const int j = __builtin_ctzll(bits);
-                  double sj = tt.bestWeightWithBit(j);
-                  if (!(sj <= 2 * search_radius))
-                    sj = 2 * search_radius;
-                  const double reach = (sj - 2 * block_radius) / 2;
-                  useful |= reach > block_radius * slack / 4;
-                  if (!(reach > 0))
-                    continue;
-                  for (int q : tt.settledOrder()) {
-                    const double dq = tt.dist(q);
-                    if (!(dq < reach))
-                      break;
-                    const int sq = root_slot[static_cast<std::size_t>(q)];
-                    if (sq < 0)
-                      continue;
-                    const std::size_t at = static_cast<std::size_t>(sq) * static_cast<std::size_t>(gq) + static_cast<std::size_t>(j);
-                    const double lb = sj - 2 * dq;
-                    if (lb > low_cls[at])
-                      cls_raised[t].emplace_back(at, lb);
-                  }
-                }
-                useful_t[t] += useful;
-              }
-              // With a corridor, the lightest candidate is the shortest walk through r
-              // only when r stands for every class.
-              const double sr = use_pot && !all_classes ? kInf : tt.bestWeight();
-              if (sr <= 2 * search_radius)
-                for (int q : tt.settledOrder()) {
-                  const double lb = sr - 2 * tt.dist(q);
-                  if (lb > low[static_cast<std::size_t>(q)]) {
-                    low[static_cast<std::size_t>(q)] = lb;
-                    raised[t].push_back(q);
-                  }
-                }
+            const int r = block[i];
+            // The corridor of r: classes J(r), each with its far representatives.
+            pot.groups.clear();
+            pot.at_root.clear();
+            bool all_classes = true;
+            bool empty_group = false;
+            for (int j = 0; j < gq && corridors; ++j) {
+              const bool in = (J[static_cast<std::size_t>(r) * Wq + (static_cast<std::size_t>(j) >> 6)] >> (j & 63)) & 1;
+              all_classes &= in;
+              if (!in)
+                continue;
+              const std::size_t cnt = far_stride[static_cast<std::size_t>(j)];
+              const float* fj = far_dist[static_cast<std::size_t>(j)].data();
+              empty_group |= cnt == 0;
+              pot.groups.push_back({fj, cnt, pot.at_root.size()});
+              for (std::size_t k = 0; k < cnt; ++k)
+                pot.at_root.push_back(static_cast<double>(fj[static_cast<std::size_t>(r) * cnt + k]));
             }
+            const bool use_pot = !pot.groups.empty() && !empty_group;
+            settled_t[t] += tt.run(r, kInf, &lpools[t], &search_radius, &cand_t[t], use_pot ? &pot : nullptr);
+            if (per_class) {
+              // Per class j of r: s_j = the shortest walk through r with bit j, or
+              // "> 2 search_radius" when there is none that short. A walk through q
+              // with bit j and a detour to r and back is one through r, so q's are at
+              // least s_j - 2 d(r, q) long: > 2 block_radius for the roots q closer
+              // than (s_j - 2 block_radius) / 2 (settled in that order).
+              bool useful = false;
+              for (Word bits = J[static_cast<std::size_t>(r)]; bits; bits &= bits - 1) {
+                const int j = __builtin_ctzll(bits);
+                double sj = tt.bestWeightWithBit(j);
+                if (!(sj <= 2 * search_radius))
+                  sj = 2 * search_radius;
+                const double reach = (sj - 2 * block_radius) / 2;
+                useful |= reach > block_radius * slack / 4;
+                if (!(reach > 0))
+                  continue;
+                for (int q : tt.settledOrder()) {
+                  const double dq = tt.dist(q);
+                  if (!(dq < reach))
+                    break;
+                  const int sq = root_slot[static_cast<std::size_t>(q)];
+                  if (sq < 0)
+                    continue;
+                  const std::size_t at = static_cast<std::size_t>(sq) * static_cast<std::size_t>(gq) + static_cast<std::size_t>(j);
+                  const double lb = sj - 2 * dq;
+                  if (lb > low_cls[at])
+                    cls_raised[t].emplace_back(at, lb);
+                }
+              }
+              useful_t[t] += useful;
+            }
+            // With a corridor, the lightest candidate is the shortest walk through r
+            // only when r stands for every class.
+            const double sr = use_pot && !all_classes ? kInf : tt.bestWeight();
+            if (sr <= 2 * search_radius)
+              for (int q : tt.settledOrder()) {
+                const double lb = sr - 2 * tt.dist(q);
+                if (lb > low[static_cast<std::size_t>(q)]) {
+                  low[static_cast<std::size_t>(q)] = lb;
+                  raised[t].push_back(q);
+                }
+              }
           });
           for (std::size_t t = 0; t < lpools.size(); ++t) {
             lpools[t].forEach([&](const Word* key, const Candidate& cd) { pool.offer(key, cd); });
