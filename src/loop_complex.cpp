@@ -301,14 +301,29 @@ buildComplex(const double* xyz,
       });
       fill.clear();
       fill.shrink_to_fit();
+      // Deduplicated per vertex in place (the unique ends moved to the front of nb), so
+      // that the edge array is allocated once at its exact size: no growth or shrinking
+      // copies while the triangulation still holds its memory.
+      std::size_t unique_pairs = 0;
       for (std::size_t v = 0; v < n; ++v) {
         auto b0 = nb.begin() + count[v], b1 = nb.begin() + count[v + 1];
         std::sort(b0, b1);
         const auto last = std::unique(b0, b1);
-        for (auto it = b0; it != last; ++it)
-          out.edges.push_back({static_cast<int>(v), *it,
-                               distance(out.positions[v], out.positions[static_cast<std::size_t>(*it)])});
+        const std::size_t k = static_cast<std::size_t>(last - b0);
+        std::copy(b0, last, nb.begin() + static_cast<std::ptrdiff_t>(unique_pairs));
+        count[v] = static_cast<int>(unique_pairs); // start of v's unique ends
+        unique_pairs += k;
       }
+      count[n] = static_cast<int>(unique_pairs);
+      out.edges.reserve(unique_pairs);
+      for (std::size_t v = 0; v < n; ++v)
+        for (int i = count[v]; i < count[v + 1]; ++i) {
+          const int w = nb[static_cast<std::size_t>(i)];
+          out.edges.push_back({static_cast<int>(v), w,
+                               distance(out.positions[v], out.positions[static_cast<std::size_t>(w)])});
+        }
+      nb.clear();
+      nb.shrink_to_fit();
       out.num_tetrahedra = tets;
     }
     else if (dt.dimension() >= 1) {
@@ -327,27 +342,43 @@ buildComplex(const double* xyz,
     finalizeEdges(out);
 
     if (dt.dimension() >= 2) {
+      // A facet is a K_d triangle when its three edges are shorter than d (every facet
+      // edge is a Delaunay edge, and K_d holds exactly those shorter than d, measured by
+      // the same distance). Counted first, so that the triangle array is allocated once
+      // at its exact size; the edge lookups are made for K_d's triangles only.
+      auto facet_vertices = [&](const auto& f, int* vtx) {
+        int k = 0;
+        for (int j = 0; j < 4 && k < 3; ++j)
+          if (j != f.second)
+            vtx[k++] = f.first->vertex(j)->info();
+      };
+      auto short_facet = [&](const int* vtx) {
+        auto len = [&](int a, int b) {
+          return distance(out.positions[static_cast<std::size_t>(std::min(a, b))],
+                          out.positions[static_cast<std::size_t>(std::max(a, b))]);
+        };
+        return len(vtx[0], vtx[1]) < d && len(vtx[1], vtx[2]) < d && len(vtx[0], vtx[2]) < d;
+      };
+      std::size_t kd_triangles = 0;
       for (auto it = dt.finite_facets_begin(); it != dt.finite_facets_end(); ++it) {
         int vtx[3];
-        int k = 0;
-        for (int j = 0; j < 4 && k < 3; ++j) {
-          if (j == it->second)
-            continue;
-          vtx[k++] = it->first->vertex(j)->info();
-        }
+        facet_vertices(*it, vtx);
+        kd_triangles += short_facet(vtx);
+      }
+      out.triangles.reserve(kd_triangles);
+      for (auto it = dt.finite_facets_begin(); it != dt.finite_facets_end(); ++it) {
+        int vtx[3];
+        facet_vertices(*it, vtx);
+        if (!short_facet(vtx))
+          continue;
         const int e0 = out.findEdge(vtx[0], vtx[1]);
-        if (e0 < 0)
-          continue;
         const int e1 = out.findEdge(vtx[1], vtx[2]);
-        if (e1 < 0)
-          continue;
         const int e2 = out.findEdge(vtx[0], vtx[2]);
-        if (e2 < 0)
-          continue;
+        if (e0 < 0 || e1 < 0 || e2 < 0)
+          continue; // cannot happen (the edges were taken with the same test)
         out.triangles.push_back({e0, e1, e2});
       }
       sortTriangles(out);
-      out.triangles.shrink_to_fit();
     }
     if (dt.dimension() == 3 && keep_tetrahedra) {
       out.tetrahedra.reserve(out.num_tetrahedra);
