@@ -562,7 +562,7 @@ struct Component
     double len; // edge length
   };
   std::vector<Arc> arcs;          // local CSR, one cache line per four arcs
-  std::vector<int> edge_global;   // local edge -> global edge
+  std::vector<int> edge_global;   // local edge -> global edge (empty: the identity)
   std::vector<int> ann_offsets;   // local edge -> sparse annotation (local class ids)
   std::vector<int> ann_ids;
   // One bit per local edge: its annotation is not empty. Most are empty; this array is
@@ -580,6 +580,11 @@ struct Component
     for (std::size_t le = 0; le < m; ++le)
       if (ann_offsets[le + 1] > ann_offsets[le])
         ann_nonzero[le >> 6] |= std::uint64_t(1) << (le & 63);
+  }
+  int
+  globalEdge(int le) const
+  {
+    return edge_global.empty() ? le : edge_global[static_cast<std::size_t>(le)];
   }
   bool
   hasAnnotation(int le) const
@@ -1103,11 +1108,8 @@ makeComponent(const LoopComplex& c,
     degree_sum += static_cast<std::size_t>(c.adjacency_offsets[static_cast<std::size_t>(v) + 1] -
                                            c.adjacency_offsets[static_cast<std::size_t>(v)]);
   std::vector<int> edges;
-  if (degree_sum == 2 * c.edges.size()) {
-    edges.resize(c.edges.size());
-    std::iota(edges.begin(), edges.end(), 0);
-  }
-  else {
+  const bool all_edges = degree_sum == 2 * c.edges.size();
+  if (!all_edges) {
     for (int v : ordered)
       for (int i = c.adjacency_offsets[static_cast<std::size_t>(v)];
            i < c.adjacency_offsets[static_cast<std::size_t>(v) + 1]; ++i) {
@@ -1117,16 +1119,23 @@ makeComponent(const LoopComplex& c,
       }
     std::sort(edges.begin(), edges.end());
   }
-  for (std::size_t le = 0; le < edges.size(); ++le)
-    edge_to_local[static_cast<std::size_t>(edges[le])] = static_cast<int>(le);
-  comp.edge_global = edges;
-  comp.ann_offsets.assign(edges.size() + 1, 0);
-  for (std::size_t le = 0; le < edges.size(); ++le) {
-    const std::size_t e = static_cast<std::size_t>(edges[le]);
+  // Local edge ids: the global ones when the component has every edge (no tables then),
+  // else through edge_to_local (allocated on first use, shared by the components).
+  const std::size_t m = all_edges ? c.edges.size() : edges.size();
+  if (!all_edges) {
+    if (edge_to_local.empty())
+      edge_to_local.assign(c.edges.size(), -1);
+    for (std::size_t le = 0; le < m; ++le)
+      edge_to_local[static_cast<std::size_t>(edges[le])] = static_cast<int>(le);
+  }
+  comp.ann_offsets.assign(m + 1, 0);
+  for (std::size_t le = 0; le < m; ++le) {
+    const std::size_t e = all_edges ? le : static_cast<std::size_t>(edges[le]);
     for (int i = a.offsets[e]; i < a.offsets[e + 1]; ++i)
       comp.ann_ids.push_back(a.ids[static_cast<std::size_t>(i)] - class_begin);
     comp.ann_offsets[le + 1] = static_cast<int>(comp.ann_ids.size());
   }
+  comp.edge_global = std::move(edges); // empty when all_edges: the identity
   // Local CSR (neighbours in the global order, which is by neighbour id).
   for (std::size_t lv = 0; lv < ordered.size(); ++lv) {
     const int v = ordered[lv];
@@ -1145,7 +1154,7 @@ makeComponent(const LoopComplex& c,
         const int e = c.adjacency_edges[static_cast<std::size_t>(i)];
         const int w = c.otherEnd(e, v);
         comp.arcs[static_cast<std::size_t>(k)].to = global_to_local[static_cast<std::size_t>(w)];
-        comp.arcs[static_cast<std::size_t>(k)].edge = edge_to_local[static_cast<std::size_t>(e)];
+        comp.arcs[static_cast<std::size_t>(k)].edge = all_edges ? e : edge_to_local[static_cast<std::size_t>(e)];
         comp.arcs[static_cast<std::size_t>(k)].len = c.edges[static_cast<std::size_t>(e)].length;
       }
     }
@@ -1187,10 +1196,10 @@ traceCandidate(const LoopComplex& c, const Component& comp, TreeSearch& ts, cons
   for (std::size_t i = 0; i + 1 < pv.size(); ++i)
     loop.vertices.push_back(comp.vertices[static_cast<std::size_t>(pv[i])]);
   for (std::size_t i = eu.size(); i-- > 0;)
-    loop.edges.push_back(comp.edge_global[static_cast<std::size_t>(eu[i])]);
-  loop.edges.push_back(comp.edge_global[static_cast<std::size_t>(cand.edge)]);
+    loop.edges.push_back(comp.globalEdge(eu[i]));
+  loop.edges.push_back(comp.globalEdge(cand.edge));
   for (std::size_t i = 0; i < ev.size(); ++i)
-    loop.edges.push_back(comp.edge_global[static_cast<std::size_t>(ev[i])]);
+    loop.edges.push_back(comp.globalEdge(ev[i]));
   // Canonical form, independent of the root the search found the loop from: start at
   // the smallest vertex id, continue towards the smaller of its two neighbours.
   const std::size_t n = loop.vertices.size();
@@ -1585,7 +1594,7 @@ computeShortestBasis(const LoopComplex& c,
   const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
   const int workers = static_cast<int>(detail::workerCount(static_cast<unsigned>(std::max(options.threads, 0))));
   std::vector<int> global_to_local(c.numVertices(), -1);
-  std::vector<int> edge_to_local(c.edges.size(), -1); // entries of the current component
+  std::vector<int> edge_to_local; // entries of the current component (see makeComponent)
   for (int k = 0; k < ann.num_components; ++k) {
     int g = class_begin[static_cast<std::size_t>(k) + 1] - class_begin[static_cast<std::size_t>(k)];
     if (g == 0)
