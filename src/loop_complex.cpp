@@ -218,7 +218,9 @@ buildComplex(const double* xyz,
     }
     representative[static_cast<std::size_t>(i)] = i;
   }
-  // Vertices numbered by representative input index.
+  // Vertices numbered by representative input index (at most one per valid point).
+  out.vertex_to_point.reserve(valid.size() - static_cast<std::size_t>(out.num_duplicates));
+  out.positions.reserve(valid.size() - static_cast<std::size_t>(out.num_duplicates));
   for (int i : valid) {
     if (representative[static_cast<std::size_t>(i)] == i) {
       out.point_to_vertex[static_cast<std::size_t>(i)] =
