@@ -563,7 +563,13 @@ struct Component
   };
   std::vector<Arc> arcs;          // local CSR, one cache line per four arcs
   std::vector<int> edge_global;   // local edge -> global edge (empty: the identity)
-  std::vector<int> ann_offsets;   // local edge -> sparse annotation (local class ids)
+  // Local edge -> sparse annotation (local class ids): ann_ids[ann_off[le] ..
+  // ann_off[le + 1]). The arrays are the complex's annotation itself when the component
+  // has every edge and the classes from 0 (no copy), else ann_offsets / ann_ids here.
+  const int* ann_off = nullptr;
+  const int* ann_id = nullptr;
+  std::size_t num_edges = 0;
+  std::vector<int> ann_offsets;
   std::vector<int> ann_ids;
   // One bit per local edge: its annotation is not empty. Most are empty; this array is
   // small enough to stay in cache, the offsets above are not (edges are in filtration
@@ -572,13 +578,27 @@ struct Component
   int g = 0;
   std::size_t words = 0;
 
+  /** Reads the annotation from ann_offsets / ann_ids (refreshNonzero after). */
+  void
+  useOwnAnnotation()
+  {
+    num_edges = ann_offsets.empty() ? 0 : ann_offsets.size() - 1;
+    ann_off = ann_offsets.data();
+    ann_id = ann_ids.data();
+  }
+  /** The annotation of local edge \a le: ids [first, first + second). */
+  std::pair<const int*, std::size_t>
+  annotation(int le) const
+  {
+    const std::size_t e = static_cast<std::size_t>(le);
+    return {ann_id + ann_off[e], static_cast<std::size_t>(ann_off[e + 1] - ann_off[e])};
+  }
   void
   refreshNonzero()
   {
-    const std::size_t m = ann_offsets.empty() ? 0 : ann_offsets.size() - 1;
-    ann_nonzero.assign((m + 63) / 64, 0);
-    for (std::size_t le = 0; le < m; ++le)
-      if (ann_offsets[le + 1] > ann_offsets[le])
+    ann_nonzero.assign((num_edges + 63) / 64, 0);
+    for (std::size_t le = 0; le < num_edges; ++le)
+      if (ann_off[le + 1] > ann_off[le])
         ann_nonzero[le >> 6] |= std::uint64_t(1) << (le & 63);
   }
   int
@@ -887,9 +907,9 @@ public:
   {
     if (!c_.hasAnnotation(local_edge))
       return;
-    for (int i = c_.ann_offsets[static_cast<std::size_t>(local_edge)];
-         i < c_.ann_offsets[static_cast<std::size_t>(local_edge) + 1]; ++i) {
-      const int g = c_.ann_ids[static_cast<std::size_t>(i)];
+    for (int i = c_.ann_off[static_cast<std::size_t>(local_edge)];
+         i < c_.ann_off[static_cast<std::size_t>(local_edge) + 1]; ++i) {
+      const int g = c_.ann_id[static_cast<std::size_t>(i)];
       bits[g >> 6] ^= Word(1) << (g & 63);
     }
   }
@@ -1128,12 +1148,21 @@ makeComponent(const LoopComplex& c,
     for (std::size_t le = 0; le < m; ++le)
       edge_to_local[static_cast<std::size_t>(edges[le])] = static_cast<int>(le);
   }
-  comp.ann_offsets.assign(m + 1, 0);
-  for (std::size_t le = 0; le < m; ++le) {
-    const std::size_t e = all_edges ? le : static_cast<std::size_t>(edges[le]);
-    for (int i = a.offsets[e]; i < a.offsets[e + 1]; ++i)
-      comp.ann_ids.push_back(a.ids[static_cast<std::size_t>(i)] - class_begin);
-    comp.ann_offsets[le + 1] = static_cast<int>(comp.ann_ids.size());
+  if (all_edges && class_begin == 0 && a.offsets.size() == m + 1) {
+    // The complex's annotation as it is (local edge and class ids are the global ones).
+    comp.num_edges = m;
+    comp.ann_off = a.offsets.data();
+    comp.ann_id = a.ids.data();
+  }
+  else {
+    comp.ann_offsets.assign(m + 1, 0);
+    for (std::size_t le = 0; le < m; ++le) {
+      const std::size_t e = all_edges ? le : static_cast<std::size_t>(edges[le]);
+      for (int i = a.offsets[e]; i < a.offsets[e + 1]; ++i)
+        comp.ann_ids.push_back(a.ids[static_cast<std::size_t>(i)] - class_begin);
+      comp.ann_offsets[le + 1] = static_cast<int>(comp.ann_ids.size());
+    }
+    comp.useOwnAnnotation();
   }
   comp.edge_global = std::move(edges); // empty when all_edges: the identity
   // Local CSR (neighbours in the global order, which is by neighbour id).
@@ -1366,9 +1395,7 @@ public:
           const int pe = parent_edge_[vs];
           xorSorted(arena_.data() + off_[static_cast<std::size_t>(ps)].first,
                     static_cast<std::size_t>(off_[static_cast<std::size_t>(ps)].second),
-                    c_.ann_ids.data() + c_.ann_offsets[static_cast<std::size_t>(pe)],
-                    static_cast<std::size_t>(c_.ann_offsets[static_cast<std::size_t>(pe) + 1] -
-                                             c_.ann_offsets[static_cast<std::size_t>(pe)]),
+                    c_.annotation(pe).first, c_.annotation(pe).second,
                     tmp_);
         }
         else
@@ -1399,9 +1426,7 @@ public:
             xorSorted(arena_.data() + pv.first, static_cast<std::size_t>(pv.second),
                       arena_.data() + pw.first, static_cast<std::size_t>(pw.second), tmp_);
             xorSorted(tmp_.data(), tmp_.size(),
-                      c_.ann_ids.data() + c_.ann_offsets[static_cast<std::size_t>(e)],
-                      static_cast<std::size_t>(c_.ann_offsets[static_cast<std::size_t>(e) + 1] -
-                                               c_.ann_offsets[static_cast<std::size_t>(e)]),
+                      c_.annotation(e).first, c_.annotation(e).second,
                       key_);
           }
           if (!key_.empty()) {
@@ -1531,12 +1556,12 @@ quotientFromEchelon(const std::vector<std::vector<int>>& rows,
 void
 projectAnnotation(Component& comp, const std::vector<Word>& T, std::size_t wn, int m)
 {
-  std::vector<int> new_off(comp.ann_offsets.size(), 0), new_ids;
+  std::vector<int> new_off(comp.num_edges + 1, 0), new_ids;
   std::vector<Word> y(wn);
-  for (std::size_t le = 0; le + 1 < comp.ann_offsets.size(); ++le) {
+  for (std::size_t le = 0; le < comp.num_edges; ++le) {
     std::fill(y.begin(), y.end(), Word(0));
-    for (int i = comp.ann_offsets[le]; i < comp.ann_offsets[le + 1]; ++i) {
-      const std::size_t id = static_cast<std::size_t>(comp.ann_ids[static_cast<std::size_t>(i)]);
+    for (int i = comp.ann_off[le]; i < comp.ann_off[le + 1]; ++i) {
+      const std::size_t id = static_cast<std::size_t>(comp.ann_id[static_cast<std::size_t>(i)]);
       for (std::size_t z = 0; z < wn; ++z)
         y[z] ^= T[id * wn + z];
     }
@@ -1547,6 +1572,7 @@ projectAnnotation(Component& comp, const std::vector<Word>& T, std::size_t wn, i
   }
   comp.ann_offsets.swap(new_off);
   comp.ann_ids.swap(new_ids);
+  comp.useOwnAnnotation();
   comp.refreshNonzero();
   comp.g = m;
   comp.words = wn;
@@ -1650,9 +1676,7 @@ computeShortestBasis(const LoopComplex& c,
               const int e = comp.arcs[static_cast<std::size_t>(i)].edge;
               const auto px = full.classOf(x), py = full.classOf(y);
               xorSorted(px.first, px.second, py.first, py.second, t1);
-              xorSorted(t1.data(), t1.size(), comp.ann_ids.data() + comp.ann_offsets[static_cast<std::size_t>(e)],
-                        static_cast<std::size_t>(comp.ann_offsets[static_cast<std::size_t>(e) + 1] -
-                                                 comp.ann_offsets[static_cast<std::size_t>(e)]),
+              xorSorted(t1.data(), t1.size(), comp.annotation(e).first, comp.annotation(e).second,
                         t2);
               if (!t2.empty()) {
                 sup.emplace_back(x, y);
