@@ -295,6 +295,7 @@ main(int argc, char** argv)
     return 3;
   }
   const auto t1 = Clock::now();
+  const long peak_delaunay = peakKb(); // the high-water mark of the Delaunay stage
   ShortestBasisOptions opt;
   opt.pruning = !plain;
   opt.exact = !approximate;
@@ -317,7 +318,8 @@ main(int argc, char** argv)
               "\"triangulation_ms\":%.2f,\"extraction_ms\":%.2f,\"delaunay_stage_ms\":%.2f,"
               "\"annotation_ms\":%.2f,\"search_ms\":%.2f,\"loop_stage_ms\":%.2f,"
               "\"loop_stage_cpu_ms\":%.2f,\"threads\":%d,\"roots\":%zu,\"settled\":%zu,\"complex_bytes\":%zu,"
-              "\"rss_before_kb\":%ld,\"peak_rss_kb\":%ld,\"peak_above_input_bytes_per_point\":%.1f}\n",
+              "\"rss_before_kb\":%ld,\"peak_rss_kb\":%ld,\"peak_above_input_bytes_per_point\":%.1f,"
+              "\"delaunay_peak_above_input_bytes_per_point\":%.1f}\n",
               shape.c_str(), pts.size(), factor,
               plain ? "plain" : approximate ? "approximate" : "exact", spacing, d,
               c.numVertices(), c.edges.size(), c.triangles.size(), c.num_tetrahedra,
@@ -325,6 +327,7 @@ main(int argc, char** argv)
               ms(t0, t1), res.stats.annotation_ms, res.stats.search_ms, ms(t1, t2), loop_cpu,
               threads, res.stats.phase1_roots + res.stats.phase2_roots, res.stats.settled_vertices,
               c.memoryBytes(), rss0, peak,
-              1024.0 * static_cast<double>(peak - rss0) / static_cast<double>(pts.size()));
+              1024.0 * static_cast<double>(peak - rss0) / static_cast<double>(pts.size()),
+              1024.0 * static_cast<double>(peak_delaunay - rss0) / static_cast<double>(pts.size()));
   return 0;
 }
