@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -287,10 +288,30 @@ TEST_F(DelaunayRefineTest, RefinementKeepsExactlyTheShortSimplices)
       EXPECT_LT(e.length, d);
     }
     EXPECT_EQ(expect, got) << "d " << d;
-    std::size_t tri = 0;
+    // The same triangles as vertex triples (the full complex's with all edges < d).
+    auto triple = [](const LoopComplex& c, const std::array<int, 3>& t) {
+      std::set<int> v;
+      for (int e : t) {
+        v.insert(c.edges[static_cast<std::size_t>(e)].u);
+        v.insert(c.edges[static_cast<std::size_t>(e)].v);
+      }
+      return std::vector<int>(v.begin(), v.end());
+    };
+    std::set<std::vector<int>> expect_tri, got_tri;
     for (const auto& t : full.triangles)
-      tri += full.edges[static_cast<std::size_t>(t[2])].length < d ? 1 : 0;
-    EXPECT_EQ(kd.triangles.size(), tri);
+      if (full.edges[static_cast<std::size_t>(t[2])].length < d)
+        expect_tri.insert(triple(full, t));
+    for (const auto& t : kd.triangles) {
+      const auto v = triple(kd, t);
+      ASSERT_EQ(v.size(), 3u);
+      got_tri.insert(v);
+    }
+    EXPECT_EQ(expect_tri, got_tri) << "d " << d;
+    EXPECT_EQ(kd.triangles.size(), expect_tri.size());
+    // The arrays are allocated at their exact size (no growth slack in the complex).
+    EXPECT_EQ(kd.edges.capacity(), kd.edges.size());
+    EXPECT_EQ(kd.triangles.capacity(), kd.triangles.size());
+    EXPECT_EQ(kd.positions.capacity(), kd.positions.size());
     std::size_t tets = 0;
     for (const auto& t : full.tetrahedra) {
       bool all = true;
