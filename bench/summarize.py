@@ -42,8 +42,8 @@ timeouts = [r for r in rows if "status" in r]
 def f(x, nd=0):
     return f"{x:,.{nd}f}"
 
-print("| shape | points | d / spacing | components | rank H1 | CGAL triangulation ms | K_d extraction ms | loop stage ms (exact, 2 threads) | loop stage CPU ms | loops / Delaunay stage | loops / Delaunay, earlier run | exact vs plain | approximate ms | approximate length excess | peak B/point above input (exact) |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| shape | points | d / spacing | components | rank H1 | CGAL triangulation ms | K_d extraction ms | loop stage ms (exact, 2 threads) | loop stage CPU ms | loops / Delaunay stage | loops / Delaunay, earlier run | exact vs plain | approximate ms | approximate length excess | peak B/point above input (exact) | peak B/point by the end of the Delaunay stage | peak, earlier run |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for (shape, n, fac, mode), r in sorted(cfg.items()):
     if mode != "exact":
         continue
@@ -64,7 +64,9 @@ for (shape, n, fac, mode), r in sorted(cfg.items()):
     speedup = f"{b['loop_stage_ms'] / max(b['delaunay_stage_ms'], 1e-9):.2f}" if b else ""
     print(f"| {shape} | {n:,} | {fac:g} | {r['components']:,} | {r['rank']:,} | {f(r['triangulation_ms'], 1)} | "
           f"{f(r['extraction_ms'], 1)} | {f(r['loop_stage_ms'], 1)} | {f(r.get('loop_stage_cpu_ms', 0), 1)} | {ratio:.2f} | {speedup} | {vs_plain} | {ap} | {ex} | "
-          f"{f(r['peak_above_input_bytes_per_point'])} |")
+          f"{f(r['peak_above_input_bytes_per_point'])} | "
+          f"{f(r['delaunay_peak_above_input_bytes_per_point']) if 'delaunay_peak_above_input_bytes_per_point' in r else ''} | "
+          f"{f(b['peak_above_input_bytes_per_point']) if b else ''} |")
 print()
 print("CGAL's triangulation alone (the same insertion, nothing else):")
 print()

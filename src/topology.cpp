@@ -229,6 +229,7 @@ BoundaryReduction::barcode(const LoopComplex& c, std::vector<PersistencePair>& p
       return x.death < y.death;
     return x.birth_edge < y.birth_edge;
   });
+  pairs.shrink_to_fit();
 }
 
 } // namespace detail
@@ -1592,7 +1593,7 @@ computeShortestBasis(const LoopComplex& c,
   computeAnnotation(c, ann);
   out.stats.annotation_ms = msSince(t0);
   out.rank = ann.rank;
-  out.pairs = ann.pairs;
+  out.pairs = std::move(ann.pairs); // not needed below
   out.num_components = ann.num_components;
   const auto t1 = std::chrono::steady_clock::now();
   if (ann.rank == 0)
