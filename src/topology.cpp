@@ -2138,7 +2138,16 @@ computeShortestBasis(const LoopComplex& c,
           low_cls.assign(roots.size() * static_cast<std::size_t>(gq), 0.0);
         }
         far_cache_valid = far_reuse; // reused ones stay valid; new ones below
-        if (K > 1 && gq <= kFarClasses && !far_reuse) {
+        // Without corridors (more than 8 classes) the far cuts only skip roots: one
+        // search per (class, other tree), each over a radius-wide band around a support,
+        // against one tree per root. They are left out where they outnumber a quarter of
+        // the roots while the lightest uncertified loop is within 4 radii (short loops:
+        // most roots have one through them, so few would be skipped). Exact either way:
+        // a root without a bound is searched.
+        const bool far_pays =
+            corridors || 4 * static_cast<std::size_t>(gq) * static_cast<std::size_t>(K - 1) <= roots.size() ||
+            (!basis.empty() && basis.front().first.weight > 4 * rho);
+        if (K > 1 && gq <= kFarClasses && !far_reuse && far_pays) {
           far_cache_valid = per_class;
           far_cache_radius = far_radius;
           for (int r : roots)
