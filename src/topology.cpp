@@ -35,8 +35,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kRootBlock = 64;
 /** Shortest-path trees whose cocycle representatives the levels choose from. */
 constexpr int kTrees = 6;
-/** Classes up to which a level uses several trees and far-cut bounds (each class costs
- *  kTrees - 1 distance runs per level). */
+/** Classes up to which a level uses several trees (each class then takes the thinnest of
+ *  their cocycle representatives: fewer roots; the trees cost kTrees words per vertex per
+ *  64 classes). */
+constexpr int kTreeClasses = 128;
+/** Classes up to which a level computes far-cut bounds (each class costs kTrees - 1
+ *  distance runs per level, each over a band around a support). */
 constexpr int kFarClasses = 64;
 /** Classes up to which a level with corridors keeps per-class bounds for its roots. */
 constexpr int kTrackedBits = 8;
@@ -1880,7 +1884,7 @@ computeShortestBasis(const LoopComplex& c,
       // Small components (thousands of them at 2 x spacing) keep one tree: there the
       // extra trees and far cuts cost more than the few roots they would save.
       const bool many_trees = nc >= 1024;
-      addTrees(many_trees && gq <= kFarClasses ? kTrees : 1);
+      addTrees(many_trees && gq <= kTreeClasses ? kTrees : 1);
       if (debug)
         std::fprintf(stderr, "  trees: %zu, search so far %.1f ms\n", P.size(), msSince(t1));
       int K = static_cast<int>(P.size());
@@ -1947,7 +1951,7 @@ computeShortestBasis(const LoopComplex& c,
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
           std::fill(hl.begin(), hl.end(), 0.0);
-        if (many_trees && gq <= kFarClasses && K < kTrees) {
+        if (many_trees && gq <= kTreeClasses && K < kTrees) {
           addTrees(kTrees);
           K = static_cast<int>(P.size());
           basis = greedyBasis(pool, Wq, gq);

@@ -295,7 +295,9 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
     std::size_t points;
     double factor;
   };
-  for (const Case cs : {Case{2000, 8.0}, Case{2000, 4.0}, Case{3000, 6.0}}) {
+  // 2500 points at 4.5 x: about a hundred sampling-gap classes, so the first dense level
+  // has more classes than the far cuts take but several trees (thinnest supports).
+  for (const Case cs : {Case{2000, 8.0}, Case{2000, 4.0}, Case{3000, 6.0}, Case{2500, 4.5}}) {
     auto cloud = toCloud(test::sampleTorus(1.0, 0.35, cs.points, 11));
     DelaunayRefine<pcl::PointXYZ> refine;
     refine.setInputCloud(cloud);
