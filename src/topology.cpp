@@ -583,6 +583,14 @@ struct Component
   int g = 0;
   std::size_t words = 0;
 
+  // Move-only: ann_off / ann_id may point into this component's own vectors, which a
+  // copy would leave them pointing at (a move keeps the vectors' buffers).
+  Component() = default;
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+  Component(Component&&) = default;
+  Component& operator=(Component&&) = default;
+
   /** Reads the annotation from ann_offsets / ann_ids (refreshNonzero after). */
   void
   useOwnAnnotation()
