@@ -27,6 +27,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -92,7 +93,8 @@ usage()
 {
   std::fprintf(stderr,
                "usage: pcl_loops_bench --shape torus|mug --points N --factor F\n"
-               "                       [--mesh MUG.ply] [--seed S] [--threads N] [--plain | --approximate |\n"
+               "                       [--mesh MUG.ply] [--seed S] [--threads N] [--no-sparse-probe]\n"
+               "                       [--plain | --approximate |\n"
                "                        --cgal-only | --barcode] [--hand NAME [--min-loop-diameter X]]\n"
                "  --hand: the whole pipeline through the PCL classes (K_d, loops above the\n"
                "  minimum diameter, slice volumes and grasp frames for that hand)\n");
@@ -110,6 +112,7 @@ main(int argc, char** argv)
   unsigned seed = 1;
   bool plain = false, approximate = false, cgal_only = false, barcode = false;
   int threads = 0;
+  bool no_probe = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -139,6 +142,8 @@ main(int argc, char** argv)
       barcode = true;
     else if (a == "--threads")
       threads = std::atoi(next());
+    else if (a == "--no-sparse-probe")
+      no_probe = true;
     else if (a == "--hand")
       hand_name = next();
     else if (a == "--min-loop-diameter")
@@ -300,6 +305,8 @@ main(int argc, char** argv)
   opt.pruning = !plain;
   opt.exact = !approximate;
   opt.threads = threads;
+  if (no_probe)
+    opt.sparse_probe_min_roots = std::numeric_limits<std::size_t>::max();
   ShortestBasisResult res;
   const double cpu1 = cpuMs();
   computeShortestBasis(c, opt, res);

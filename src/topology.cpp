@@ -52,6 +52,9 @@ constexpr double kBoundSlack = 0.03;
 constexpr std::size_t kClassRootBlock = 8;
 /** Sparse levels run at radius rho0, 2 rho0, ... up to this many rho0. */
 constexpr double kSparseLevels = 4.5;
+/** The first sparse level's probe takes every kSparseSample-th root (see
+ *  ShortestBasisOptions::sparse_probe_min_roots). */
+constexpr std::size_t kSparseSample = 16;
 
 double
 msSince(std::chrono::steady_clock::time_point t0)
@@ -1659,6 +1662,8 @@ computeShortestBasis(const LoopComplex& c,
     std::vector<Candidate> pre_accepted;
     bool sparse_done = false;
     double sparse_certified = 0; // the sparse levels certified every loop up to this
+    std::vector<int> sparse_roots;   // the sparse level's roots (kept while no class is certified)
+    bool sparse_roots_valid = false;
     // At most three sparse levels (rho0, 2 rho0, 4 rho0), while the classes are wide:
     // past that, balls get large and the dense levels below (with far-cut bounds and
     // corridors once the classes fit four words) are cheaper.
@@ -1671,8 +1676,9 @@ computeShortestBasis(const LoopComplex& c,
       // Roots: one end of every support edge of the cocycle representatives
       // a'(e) = P(u) + P(v) + a(e) of one full tree's classes (sparse lists), as in the
       // dense levels below; every root when those lists grow too long.
-      std::vector<int> sroots;
-      {
+      std::vector<int>& sroots = sparse_roots;
+      if (!sparse_roots_valid) {
+        sparse_roots_valid = true;
         SparseTreeSearch full(comp);
         const std::size_t cap = 48 * static_cast<std::size_t>(nc);
         const std::size_t got = full.run(0, kInf, nullptr, nullptr, cap);
@@ -1707,6 +1713,52 @@ computeShortestBasis(const LoopComplex& c,
         if (debug)
           std::fprintf(stderr, "  sparse level roots: %zu of %d (%s)\n", sroots.size(), nc,
                        got == static_cast<std::size_t>(nc) ? "support cover" : "class lists too long");
+      }
+      if (rho_s == phase1_radius && options.sparse_probe_min_roots != std::numeric_limits<std::size_t>::max() &&
+          sroots.size() >= options.sparse_probe_min_roots) {
+        // Whether the first level pays: it costs a quarter to two fifths of the next
+        // (half the radius) and saves that level little unless it certifies most
+        // classes (on sampling gaps at 4 x spacing it certified 1-26 % and saved the
+        // next level 0.3-10 % of its roots). Every kSparseSample-th root
+        // (the roots are sorted, and local ids follow space) estimates how many: the
+        // rank of their candidates up to 2 rho0, times kSparseSample (each loop passes
+        // through at least one root, often several, so this tends to overestimate).
+        // Skipping a level is exact: each level certifies every loop up to its own
+        // 2 rho from its own roots, whatever the levels before it certified.
+        std::vector<SparsePool> ppools(static_cast<std::size_t>(nthreads));
+        const std::size_t ns = sroots.size() / kSparseSample;
+        std::vector<std::size_t> pset(static_cast<std::size_t>(nthreads), 0), pcand(static_cast<std::size_t>(nthreads), 0);
+        runSlices(static_cast<std::size_t>(nthreads), ns, [&](std::size_t t, std::size_t b, std::size_t e) {
+          SparseTreeSearch sts(comp);
+          for (std::size_t i = b; i < e; ++i)
+            pset[t] += sts.run(sroots[i * kSparseSample], rho_s, ppools[t], &pcand[t]);
+        });
+        std::vector<std::vector<int>> keys;
+        for (const SparsePool& pp : ppools)
+          pp.forEach([&](const int* ids, std::size_t n, const Candidate& cd) {
+            if (cd.weight <= 2 * rho_s)
+              keys.emplace_back(ids, ids + n);
+          });
+        SparseEchelon pech(g);
+        std::size_t prank = 0;
+        for (std::vector<int>& key : keys)
+          if (pech.reduce(key)) {
+            pech.add(key);
+            ++prank;
+          }
+        for (std::size_t t = 0; t < pset.size(); ++t) {
+          out.stats.settled_vertices += pset[t];
+          out.stats.candidates += pcand[t];
+        }
+        const bool skip = prank * kSparseSample < static_cast<std::size_t>(g);
+        if (debug)
+          std::fprintf(stderr, "  sparse level probe: %zu of %zu roots, rank %zu of %d: %s, %.1f ms\n", ns,
+                       sroots.size(), prank, g, skip ? "level skipped" : "level runs", msSince(t1));
+        ++out.stats.sparse_probes;
+        if (skip) {
+          ++out.stats.sparse_levels_skipped;
+          continue;
+        }
       }
       std::vector<SparsePool> spools(static_cast<std::size_t>(nthreads));
       std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
@@ -1763,6 +1815,7 @@ computeShortestBasis(const LoopComplex& c,
       }
       if (certified_here == 0)
         continue;
+      sparse_roots_valid = false;
       std::size_t wn = 0;
       int m = 0;
       const std::vector<Word> T = quotientFromEchelon(sech.rows(), sech.pivotRow(), g, wn, m);

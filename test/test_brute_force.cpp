@@ -858,8 +858,13 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     ShortestBasisOptions o2;
     o2.first_phase_radius = std::array<double, 5>{0.1, 0.5, 1.0, 3.0, 1e6}[uniformInt(*rng, 0, 4)];
     // Half of the time through the sparse first level (classes of any width).
-    if (uniformInt(*rng, 0, 1) == 1)
+    if (uniformInt(*rng, 0, 1) == 1) {
       o2.dense_words_max = 0;
+      // Half of those with the first sparse level's probe on whatever the root count
+      // (on these small complexes it samples few roots or none, and mostly skips it).
+      if (uniformInt(*rng, 0, 1) == 1)
+        o2.sparse_probe_min_roots = 0;
+    }
     // Half of the time split over 1-4 workers even on these small components.
     if (uniformInt(*rng, 0, 1) == 1) {
       o2.threads = uniformInt(*rng, 1, 4);
@@ -877,6 +882,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     if (!same)
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +
                        (o2.dense_words_max == 0 ? " (sparse first level)" : "") +
+                       (o2.sparse_probe_min_roots == 0 ? " (probed)" : "") +
                        (o2.parallel_min_vertices == 0 ? " (" + std::to_string(o2.threads) + " workers)" : std::string()) +
                        ": expected lengths " + fmtList(ref.weights) + ", got " + fmtList(l2));
     if (!independentModBoundaries(k, r2.loops))

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 
 using namespace pcl_loops;
@@ -314,6 +315,55 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
     ASSERT_GT(ref.rank, 0) << where;
     expectPlainBasisForEveryWorkerCount(k, ref, where);
   }
+}
+
+// The first sparse level's probe (every 16th root at the first radius): where it shows
+// the level would certify few classes, the level is skipped and the next one, at twice
+// the radius, certifies them. Sampling gaps at 4 x spacing, through the sparse levels
+// whatever the class width: with the default first radius the first level certifies a
+// tenth of the classes (the probe skips it), with twice that radius most (the probe
+// runs it). The plain method's basis either way, with and without the probe.
+TEST(Shapes, SparseLevelProbeKeepsTheBasisExact)
+{
+  auto cloud = toCloud(test::sampleTorus(1.0, 0.35, 3000, 5));
+  DelaunayRefine<pcl::PointXYZ> refine;
+  refine.setInputCloud(cloud);
+  refine.setMaxEdgeLength(4.0 * spacingOf(*cloud));
+  LoopComplex k;
+  ASSERT_TRUE(refine.compute(k)) << refine.getLastError();
+  ShortestBasisOptions plain;
+  plain.pruning = false;
+  plain.threads = 1;
+  ShortestBasisResult ref;
+  computeShortestBasis(k, plain, ref);
+  ASSERT_GT(ref.rank, 100);
+  std::size_t skipped = 0, ran = 0;
+  for (const double first_radius : {0.0, 5.0}) {
+    for (const std::size_t min_roots : {std::numeric_limits<std::size_t>::max(), std::size_t(0)}) {
+      ShortestBasisOptions o;
+      o.dense_words_max = 0;
+      o.first_phase_radius = first_radius;
+      o.sparse_probe_min_roots = min_roots;
+      o.threads = 2;
+      o.parallel_min_vertices = 0;
+      ShortestBasisResult r;
+      computeShortestBasis(k, o, r);
+      const std::string run = "first radius " + std::to_string(first_radius) + (min_roots == 0 ? ", probed" : ", not probed");
+      ASSERT_EQ(r.loops.size(), ref.loops.size()) << run;
+      for (std::size_t i = 0; i < r.loops.size(); ++i)
+        EXPECT_NEAR(r.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << run << ", loop " << i;
+      if (min_roots != 0) {
+        EXPECT_EQ(r.stats.sparse_probes, 0u) << run;
+        continue;
+      }
+      EXPECT_EQ(r.stats.sparse_probes, 1u) << run;
+      skipped += r.stats.sparse_levels_skipped;
+      ran += r.stats.sparse_probes - r.stats.sparse_levels_skipped;
+    }
+  }
+  // Both decisions were taken (else the test would not test the skip or the run).
+  EXPECT_EQ(skipped, 1u);
+  EXPECT_EQ(ran, 1u);
 }
 
 // A torus whose tube narrows to half and widens to 1.5 times its mean radius: its

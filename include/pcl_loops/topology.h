@@ -99,6 +99,11 @@ struct ShortestBasisOptions
   /** \brief Components with fewer vertices run on the calling thread only (their
    *  levels are too short to share). Does not change the result. */
   std::size_t parallel_min_vertices = 2048;
+  /** \brief A first sparse level with at least this many roots is probed first from
+   *  every 16th of them, and skipped when the probe shows that it would certify few of
+   *  the component's classes (the next level, at twice its radius, certifies them).
+   *  Does not change the result, only the time (0: always probe; SIZE_MAX: never). */
+  std::size_t sparse_probe_min_roots = 1024;
 };
 
 /** \brief Work counters of a computeShortestBasis() run (for benchmarks). */
@@ -118,6 +123,10 @@ struct ShortestBasisStats
    *  stand for, the far-cut bound or a detour bound from a nearby root's tree (grown a
    *  little past the level's radius) shows its walks to be longer than the level needs. */
   std::size_t class_skipped_roots = 0;
+  /** \brief First sparse levels probed (see ShortestBasisOptions::sparse_probe_min_roots),
+   *  and of those skipped. */
+  std::size_t sparse_probes = 0;
+  std::size_t sparse_levels_skipped = 0;
   std::size_t settled_vertices = 0;
   std::size_t candidates = 0;
   double annotation_ms = 0.0;
