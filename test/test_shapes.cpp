@@ -246,6 +246,30 @@ TEST(Shapes, AnnotationIsTheSameWithoutClearing)
   }
 }
 
+/** K_d of \a cloud with d = \a factor x its mean nearest-neighbour spacing. */
+static ::testing::AssertionResult
+complexAt(const Cloud::ConstPtr& cloud, double factor, LoopComplex& k)
+{
+  DelaunayRefine<pcl::PointXYZ> refine;
+  refine.setInputCloud(cloud);
+  refine.setMaxEdgeLength(factor * spacingOf(*cloud));
+  if (!refine.compute(k))
+    return ::testing::AssertionFailure() << refine.getLastError();
+  return ::testing::AssertionSuccess();
+}
+
+/** The plain exact method's basis of \a k (every root, full trees, one thread). */
+static ShortestBasisResult
+plainBasis(const LoopComplex& k)
+{
+  ShortestBasisOptions plain;
+  plain.pruning = false;
+  plain.threads = 1;
+  ShortestBasisResult ref;
+  computeShortestBasis(k, plain, ref);
+  return ref;
+}
+
 /** The exact search on \a k with 1, 2 and 3 workers against the plain method's result
  *  \a ref: the same rank, the same total length (1e-9) and loop by loop the same lengths
  *  (every shortest basis of a matroid has the same sorted weights), and the same loops
@@ -299,19 +323,10 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
   // 2500 points at 4.5 x: about a hundred sampling-gap classes, so the first dense level
   // has more classes than the far cuts take but several trees (thinnest supports).
   for (const Case cs : {Case{2000, 8.0}, Case{2000, 4.0}, Case{3000, 6.0}, Case{2500, 4.5}}) {
-    auto cloud = toCloud(test::sampleTorus(1.0, 0.35, cs.points, 11));
-    DelaunayRefine<pcl::PointXYZ> refine;
-    refine.setInputCloud(cloud);
-    refine.setMaxEdgeLength(cs.factor * spacingOf(*cloud));
     LoopComplex k;
-    ASSERT_TRUE(refine.compute(k)) << refine.getLastError();
+    ASSERT_TRUE(complexAt(toCloud(test::sampleTorus(1.0, 0.35, cs.points, 11)), cs.factor, k));
     const std::string where = std::to_string(cs.points) + " points, " + std::to_string(cs.factor) + " x spacing";
-
-    ShortestBasisOptions plain;
-    plain.pruning = false;
-    plain.threads = 1;
-    ShortestBasisResult ref;
-    computeShortestBasis(k, plain, ref);
+    const ShortestBasisResult ref = plainBasis(k);
     ASSERT_GT(ref.rank, 0) << where;
     expectPlainBasisForEveryWorkerCount(k, ref, where);
   }
@@ -325,17 +340,9 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
 // runs it). The plain method's basis either way, with and without the probe.
 TEST(Shapes, SparseLevelProbeKeepsTheBasisExact)
 {
-  auto cloud = toCloud(test::sampleTorus(1.0, 0.35, 3000, 5));
-  DelaunayRefine<pcl::PointXYZ> refine;
-  refine.setInputCloud(cloud);
-  refine.setMaxEdgeLength(4.0 * spacingOf(*cloud));
   LoopComplex k;
-  ASSERT_TRUE(refine.compute(k)) << refine.getLastError();
-  ShortestBasisOptions plain;
-  plain.pruning = false;
-  plain.threads = 1;
-  ShortestBasisResult ref;
-  computeShortestBasis(k, plain, ref);
+  ASSERT_TRUE(complexAt(toCloud(test::sampleTorus(1.0, 0.35, 3000, 5)), 4.0, k));
+  const ShortestBasisResult ref = plainBasis(k);
   ASSERT_GT(ref.rank, 100);
   std::size_t skipped = 0, ran = 0;
   for (const double first_radius : {0.0, 5.0}) {
@@ -389,17 +396,9 @@ TEST(Shapes, PerClassBoundsSkipRootsAndKeepTheBasisExact)
                                    static_cast<float>((R + r * std::cos(v)) * std::sin(u)),
                                    static_cast<float>(r * std::sin(v))));
   }
-  DelaunayRefine<pcl::PointXYZ> refine;
-  refine.setInputCloud(cloud);
-  refine.setMaxEdgeLength(8.0 * spacingOf(*cloud));
   LoopComplex k;
-  ASSERT_TRUE(refine.compute(k)) << refine.getLastError();
-
-  ShortestBasisOptions plain;
-  plain.pruning = false;
-  plain.threads = 1;
-  ShortestBasisResult ref;
-  computeShortestBasis(k, plain, ref);
+  ASSERT_TRUE(complexAt(cloud, 8.0, k));
+  const ShortestBasisResult ref = plainBasis(k);
   ASSERT_EQ(ref.rank, 2);
   ASSERT_EQ(ref.loops.size(), 2u);
   // The shortest loop is a meridian of the thin side (2 pi r0 / 2 = 0.94 on the smooth
