@@ -55,6 +55,10 @@ constexpr double kSparseLevels = 4.5;
 /** The first sparse level's probe takes every kSparseSample-th root (see
  *  ShortestBasisOptions::sparse_probe_min_roots). */
 constexpr std::size_t kSparseSample = 16;
+/** The dense levels add the relabelled annotation (CocycleLabels) to the trees'
+ *  cocycle representatives while they have more classes than this (on fewer, the
+ *  corridors and far cuts of the trees' own cuts pay more than a thinner support). */
+constexpr int kLabelledMinClasses = 8;
 
 double
 msSince(std::chrono::steady_clock::time_point t0)
@@ -1492,6 +1496,136 @@ private:
   RadixHeap heap_;
 };
 
+/** Vertex labels f (sparse class lists, most empty) that thin the support of the
+ *  annotation: a_f(uv) = a(uv) + f(u) + f(v) is cohomologous to a (f's coboundary sums
+ *  to zero over every closed walk), so every closed walk with class bit j still
+ *  contains an edge where bit j of a_f is set, whatever f is: any f serves the root
+ *  choice and the far cuts, a thinner support only means fewer roots.
+ *  relabel() is a greedy local search: a vertex takes f(v) + x for the value x that
+ *  most of its edges carry, when more of them carry x than carry nothing (each such
+ *  move strictly shrinks the support, so the passes end). The annotation comes from a
+ *  spanning forest in filtration order and wraps tightly around each sampling gap; its
+ *  support is about half a shortest-path tree's (whose seams run to the far side), and
+ *  three passes take another fifth off (50k-point mug at 4 x spacing: 14202, 8625 and
+ *  6660 roots). */
+class CocycleLabels
+{
+public:
+  void
+  relabel(const Component& c, int passes)
+  {
+    const std::size_t n = c.vertices.size();
+    slot_.assign(n, -1);
+    lists_.clear();
+    std::vector<int> vals, off, tmp, tmp2;
+    std::vector<std::size_t> hash;
+    // Work lists: first the vertices on the annotation's support, then those next to
+    // a vertex that moved (no other vertex's edges changed, so none of them can move).
+    std::vector<int> work, next;
+    std::vector<int> queued(n, -1); // the pass a vertex is queued for
+    for (int x = 0; x < static_cast<int>(n); ++x)
+      for (int i = c.offsets[static_cast<std::size_t>(x)]; i < c.offsets[static_cast<std::size_t>(x) + 1]; ++i)
+        if (c.hasAnnotation(c.arcs[static_cast<std::size_t>(i)].edge)) {
+          work.push_back(x);
+          break;
+        }
+    for (int pass = 0; pass < passes && !work.empty(); ++pass) {
+      next.clear();
+      for (const int x : work) {
+        const std::size_t xs = static_cast<std::size_t>(x);
+        vals.clear();
+        off.assign(1, 0);
+        hash.clear();
+        int empty = 0;
+        for (int i = c.offsets[xs]; i < c.offsets[xs + 1]; ++i) {
+          value(c, x, i, tmp, tmp2);
+          if (tmp.empty()) {
+            ++empty;
+            continue;
+          }
+          std::size_t h = tmp.size();
+          for (int id : tmp)
+            h = h * 0x9E3779B97F4A7C15ull + static_cast<std::size_t>(id);
+          hash.push_back(h);
+          vals.insert(vals.end(), tmp.begin(), tmp.end());
+          off.push_back(static_cast<int>(vals.size()));
+        }
+        // The most frequent non-empty value (the first of equals, in arc order).
+        const std::size_t k = hash.size();
+        if (static_cast<int>(k) <= empty)
+          continue;
+        int best = -1, best_count = 0;
+        for (std::size_t a = 0; a < k; ++a) {
+          int count = 0;
+          for (std::size_t b = 0; b < k; ++b)
+            if (hash[b] == hash[a] && off[b + 1] - off[b] == off[a + 1] - off[a] &&
+                std::equal(vals.begin() + off[a], vals.begin() + off[a + 1], vals.begin() + off[b]))
+              ++count;
+          if (count > best_count) {
+            best_count = count;
+            best = static_cast<int>(a);
+          }
+        }
+        if (best_count <= empty)
+          continue;
+        const auto fx = of(x);
+        xorSorted(fx.first, fx.second, vals.data() + off[static_cast<std::size_t>(best)],
+                  static_cast<std::size_t>(off[static_cast<std::size_t>(best) + 1] - off[static_cast<std::size_t>(best)]), tmp);
+        if (slot_[xs] < 0) {
+          slot_[xs] = static_cast<int>(lists_.size());
+          lists_.emplace_back();
+        }
+        lists_[static_cast<std::size_t>(slot_[xs])].swap(tmp);
+        auto enqueue = [&](int y) {
+          if (queued[static_cast<std::size_t>(y)] != pass + 1) {
+            queued[static_cast<std::size_t>(y)] = pass + 1;
+            next.push_back(y);
+          }
+        };
+        enqueue(x);
+        for (int i = c.offsets[xs]; i < c.offsets[xs + 1]; ++i)
+          enqueue(c.arcs[static_cast<std::size_t>(i)].to);
+      }
+      std::sort(next.begin(), next.end());
+      work.swap(next);
+    }
+  }
+
+  /** f(v): ids [first, first + second). */
+  std::pair<const int*, std::size_t>
+  of(int v) const
+  {
+    if (slot_.empty() || slot_[static_cast<std::size_t>(v)] < 0)
+      return {nullptr, 0};
+    const std::vector<int>& l = lists_[static_cast<std::size_t>(slot_[static_cast<std::size_t>(v)])];
+    return {l.data(), l.size()};
+  }
+
+  /** a_f of arc \a arc of vertex \a x, into \a out (\a tmp: scratch). */
+  void
+  value(const Component& c, int x, int arc, std::vector<int>& out, std::vector<int>& tmp) const
+  {
+    const Component::Arc& a = c.arcs[static_cast<std::size_t>(arc)];
+    const auto fx = of(x), fy = of(a.to);
+    if (fx.second == 0 && fy.second == 0) {
+      if (!c.hasAnnotation(a.edge)) {
+        out.clear();
+        return;
+      }
+      const auto ae = c.annotation(a.edge);
+      out.assign(ae.first, ae.first + ae.second);
+      return;
+    }
+    const auto ae = c.annotation(a.edge);
+    xorSorted(fx.first, fx.second, fy.first, fy.second, tmp);
+    xorSorted(tmp.data(), tmp.size(), ae.first, ae.second, out);
+  }
+
+private:
+  std::vector<int> slot_;                // vertex -> lists_ index, -1: f(v) = 0
+  std::vector<std::vector<int>> lists_;  // the non-empty labels
+};
+
 /** Z2 echelon form over sparse rows (pivot = largest id of each row). */
 class SparseEchelon
 {
@@ -1673,36 +1807,55 @@ computeShortestBasis(const LoopComplex& c,
       // Every root with the same radius: independent runs, split over the workers and
       // merged in root order (a class keeps its first lightest candidate, as in one run).
       const int nthreads = parallel ? workers : 1;
-      // Roots: one end of every support edge of the cocycle representatives
-      // a'(e) = P(u) + P(v) + a(e) of one full tree's classes (sparse lists), as in the
-      // dense levels below; every root when those lists grow too long.
+      // Roots: one end of every edge of the support of cocycle representatives of all
+      // classes (every loop whose class is not yet spanned has an edge there, see the
+      // dense levels below): the relabelled annotation a_f (CocycleLabels), or with
+      // cocycle_passes < 0 the representatives a'(e) = P(u) + P(v) + a(e) of one full
+      // tree's classes (sparse lists), and every vertex when those lists grow too long.
+      // (Taking for each class the thinner of the two saved 0.3 % of a_f's roots on the
+      // 50k-point mug at 4 x spacing, for a full tree's time.)
       std::vector<int>& sroots = sparse_roots;
       if (!sparse_roots_valid) {
         sparse_roots_valid = true;
-        SparseTreeSearch full(comp);
-        const std::size_t cap = 48 * static_cast<std::size_t>(nc);
-        const std::size_t got = full.run(0, kInf, nullptr, nullptr, cap);
-        if (got == static_cast<std::size_t>(nc)) {
-          std::vector<std::pair<int, int>> sup;
-          std::vector<int> deg(static_cast<std::size_t>(nc), 0), t1, t2;
-          std::vector<char> mark(static_cast<std::size_t>(nc), 0);
+        std::vector<std::pair<int, int>> sup;
+        std::vector<int> va, vb;
+        auto collect = [&](auto&& valueOf) {
           for (int x = 0; x < nc; ++x)
             for (int i = comp.offsets[static_cast<std::size_t>(x)];
                  i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
               const int y = comp.arcs[static_cast<std::size_t>(i)].to;
               if (y < x)
                 continue;
-              const int e = comp.arcs[static_cast<std::size_t>(i)].edge;
-              const auto px = full.classOf(x), py = full.classOf(y);
-              xorSorted(px.first, px.second, py.first, py.second, t1);
-              xorSorted(t1.data(), t1.size(), comp.annotation(e).first, comp.annotation(e).second,
-                        t2);
-              if (!t2.empty()) {
+              valueOf(x, i, vb);
+              if (!vb.empty())
                 sup.emplace_back(x, y);
-                ++deg[static_cast<std::size_t>(x)];
-                ++deg[static_cast<std::size_t>(y)];
-              }
             }
+        };
+        bool have_support = true;
+        if (options.cocycle_passes >= 0) {
+          CocycleLabels fl;
+          fl.relabel(comp, options.cocycle_passes);
+          collect([&](int x, int i, std::vector<int>& out) { fl.value(comp, x, i, out, va); });
+        }
+        else {
+          SparseTreeSearch full(comp);
+          const std::size_t cap = 48 * static_cast<std::size_t>(nc);
+          have_support = full.run(0, kInf, nullptr, nullptr, cap) == static_cast<std::size_t>(nc);
+          if (have_support)
+            collect([&](int x, int i, std::vector<int>& out) {
+              const Component::Arc& a = comp.arcs[static_cast<std::size_t>(i)];
+              const auto px = full.classOf(x), py = full.classOf(a.to);
+              xorSorted(px.first, px.second, py.first, py.second, va);
+              xorSorted(va.data(), va.size(), comp.annotation(a.edge).first, comp.annotation(a.edge).second, out);
+            });
+        }
+        if (have_support) {
+          std::vector<int> deg(static_cast<std::size_t>(nc), 0);
+          std::vector<char> mark(static_cast<std::size_t>(nc), 0);
+          for (const auto& xy : sup) {
+            ++deg[static_cast<std::size_t>(xy.first)];
+            ++deg[static_cast<std::size_t>(xy.second)];
+          }
           sroots = vertexCover(sup, deg, mark);
           std::sort(sroots.begin(), sroots.end());
         }
@@ -1711,8 +1864,9 @@ computeShortestBasis(const LoopComplex& c,
           std::iota(sroots.begin(), sroots.end(), 0);
         }
         if (debug)
-          std::fprintf(stderr, "  sparse level roots: %zu of %d (%s)\n", sroots.size(), nc,
-                       got == static_cast<std::size_t>(nc) ? "support cover" : "class lists too long");
+          std::fprintf(stderr, "  sparse level roots: %zu of %d (%s, %zu support edges), %.1f ms\n", sroots.size(), nc,
+                       !have_support ? "class lists too long" : options.cocycle_passes >= 0 ? "relabelled annotation" : "tree cocycles",
+                       sup.size(), msSince(t1));
       }
       if (rho_s == phase1_radius && options.sparse_probe_min_roots != std::numeric_limits<std::size_t>::max() &&
           sroots.size() >= options.sparse_probe_min_roots) {
@@ -1946,6 +2100,10 @@ computeShortestBasis(const LoopComplex& c,
       // extra trees and far cuts cost more than the few roots they would save.
       const bool many_trees = nc >= 1024;
       addTrees(many_trees && gq <= kTreeClasses ? kTrees : 1);
+      // While the classes are many, the relabelled annotation is one more representative
+      // (last in P, not a tree): its support is often the thinnest (CocycleLabels).
+      const bool labelled_rep = many_trees && options.cocycle_passes >= 0;
+      bool labelled_in_P = false;
       if (debug)
         std::fprintf(stderr, "  trees: %zu, search so far %.1f ms\n", P.size(), msSince(t1));
       int K = static_cast<int>(P.size());
@@ -2012,8 +2170,35 @@ computeShortestBasis(const LoopComplex& c,
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
           std::fill(hl.begin(), hl.end(), 0.0);
-        if (many_trees && gq <= kTreeClasses && K < kTrees) {
+        if (labelled_in_P != (labelled_rep && gq > kLabelledMinClasses)) {
+          if (labelled_in_P)
+            P.pop_back();
+          else {
+            CocycleLabels fl;
+            fl.relabel(comp, options.cocycle_passes);
+            std::vector<Word> pf(static_cast<std::size_t>(nc) * Wq, Word(0));
+            for (int x = 0; x < nc; ++x) {
+              const auto f = fl.of(x);
+              for (std::size_t q = 0; q < f.second; ++q)
+                pf[static_cast<std::size_t>(x) * Wq + (static_cast<std::size_t>(f.first[q]) >> 6)] |=
+                    Word(1) << (f.first[q] & 63);
+            }
+            P.push_back(std::move(pf));
+          }
+          labelled_in_P = !labelled_in_P;
+          K = static_cast<int>(P.size());
+          supports_valid_for_K = -1;
+        }
+        if (many_trees && gq <= kTreeClasses && static_cast<int>(tree_roots.size()) < kTrees) {
+          // (The labelled representative stays last.)
+          std::vector<Word> labelled;
+          if (labelled_in_P) {
+            labelled.swap(P.back());
+            P.pop_back();
+          }
           addTrees(kTrees);
+          if (labelled_in_P)
+            P.push_back(std::move(labelled));
           K = static_cast<int>(P.size());
           basis = greedyBasis(pool, Wq, gq);
           L = basis.back().first.weight;

@@ -864,6 +864,8 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
       // (on these small complexes it samples few roots or none, and mostly skips it).
       if (uniformInt(*rng, 0, 1) == 1)
         o2.sparse_probe_min_roots = 0;
+      // Its roots from the trees' cocycles or the annotation relabelled 0-3 times.
+      o2.cocycle_passes = std::array<int, 4>{-1, 0, 1, 3}[uniformInt(*rng, 0, 3)];
     }
     // Half of the time split over 1-4 workers even on these small components.
     if (uniformInt(*rng, 0, 1) == 1) {
@@ -883,6 +885,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +
                        (o2.dense_words_max == 0 ? " (sparse first level)" : "") +
                        (o2.sparse_probe_min_roots == 0 ? " (probed)" : "") +
+                       (o2.dense_words_max == 0 ? " (cocycle passes " + std::to_string(o2.cocycle_passes) + ")" : std::string()) +
                        (o2.parallel_min_vertices == 0 ? " (" + std::to_string(o2.threads) + " workers)" : std::string()) +
                        ": expected lengths " + fmtList(ref.weights) + ", got " + fmtList(l2));
     if (!independentModBoundaries(k, r2.loops))

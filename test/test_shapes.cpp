@@ -2,6 +2,7 @@
  * Known shapes through the PCL classes: torus, genus-2/3 surfaces, sphere, bunny scan,
  * the YCB mug (sampled from its real scan mesh).
  */
+#include <cstdio>
 #include <pcl_loops/delaunay_refine.h>
 #include <pcl_loops/mesh_io.h>
 #include <pcl_loops/short_loop_extractor.h>
@@ -371,6 +372,46 @@ TEST(Shapes, SparseLevelProbeKeepsTheBasisExact)
   // Both decisions were taken (else the test would not test the skip or the run).
   EXPECT_EQ(skipped, 1u);
   EXPECT_EQ(ran, 1u);
+}
+
+// The roots of the sparse levels and of the many-class dense levels come from cocycle
+// supports; relabelling the annotation (CocycleLabels) thins them. Sampling gaps at 4 x
+// spacing (hundreds of classes), through the sparse levels (dense_words_max = 0) and
+// through the dense ones: the plain method's basis with the trees' cocycles only (-1),
+// the annotation as it is (0) and after 1 or 3 relabelling passes, and the relabelled
+// supports give the sparse level fewer roots than the trees' (a third to a half fewer
+// on such gaps; a fifth is asked).
+TEST(Shapes, RelabelledCocyclesKeepTheBasisExactWithFewerRoots)
+{
+  LoopComplex k;
+  ASSERT_TRUE(complexAt(toCloud(test::sampleTorus(1.0, 0.35, 3000, 5)), 4.0, k));
+  const ShortestBasisResult ref = plainBasis(k);
+  ASSERT_GT(ref.rank, 100);
+  for (const std::size_t dense_max : {std::size_t(0), std::size_t(4)}) {
+    std::size_t tree_roots = 0;
+    for (const int passes : {-1, 0, 1, 3}) {
+      ShortestBasisOptions o;
+      o.dense_words_max = dense_max;
+      o.sparse_probe_min_roots = std::numeric_limits<std::size_t>::max();
+      o.cocycle_passes = passes;
+      o.threads = 2;
+      o.parallel_min_vertices = 0;
+      ShortestBasisResult r;
+      computeShortestBasis(k, o, r);
+      const std::string run = std::string(dense_max == 0 ? "sparse" : "dense") + " levels, cocycle passes " + std::to_string(passes);
+      ASSERT_EQ(r.loops.size(), ref.loops.size()) << run;
+      for (std::size_t i = 0; i < r.loops.size(); ++i)
+        EXPECT_NEAR(r.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << run << ", loop " << i;
+      if (dense_max != 0)
+        continue;
+      ASSERT_GT(r.stats.phase1_roots, 0u) << run;
+      std::printf("%s: %zu sparse-level roots\n", run.c_str(), r.stats.phase1_roots);
+      if (passes < 0)
+        tree_roots = r.stats.phase1_roots;
+      else
+        EXPECT_LT(static_cast<double>(r.stats.phase1_roots), 0.8 * static_cast<double>(tree_roots)) << run;
+    }
+  }
 }
 
 // A torus whose tube narrows to half and widens to 1.5 times its mean radius: its

@@ -104,6 +104,11 @@ struct ShortestBasisOptions
    *  the component's classes (the next level, at twice its radius, certifies them).
    *  Does not change the result, only the time (0: always probe; SIZE_MAX: never). */
   std::size_t sparse_probe_min_roots = 1024;
+  /** \brief Roots come from thin cocycle supports: besides the shortest-path trees'
+   *  cocycles, the annotation itself after this many passes of a greedy vertex
+   *  relabelling that thins its support (each class takes the thinner). -1: the trees'
+   *  cocycles only. Does not change the result, only the time. */
+  int cocycle_passes = 3;
 };
 
 /** \brief Work counters of a computeShortestBasis() run (for benchmarks). */
