@@ -19,7 +19,7 @@ cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=thread" -DPCL_LOOPS_BUILD_BENCH=OFF "$@"
 cmake --build "$BUILD_DIR" -j"$JOBS" --target test_shapes test_grasp_frames test_brute_force
 
-"$BUILD_DIR/test/test_shapes" --gtest_filter='Shapes.ExactSearchMatchesPlainAndIsIndependentOfWorkers:Shapes.PerClassBoundsSkipRootsAndKeepTheBasisExact:Shapes.SparseLevelProbeKeepsTheBasisExact:Shapes.TorusMeridianAndInnerLongitude:Shapes.YcbMugHandleLoop'
+"$BUILD_DIR/test/test_shapes" --gtest_filter='Shapes.ExactSearchMatchesPlainAndIsIndependentOfWorkers:Shapes.PerClassBoundsSkipRootsAndKeepTheBasisExact:Shapes.SparseLevelProbeKeepsTheBasisExact:Shapes.RelabelledCocyclesKeepTheBasisExactWithFewerRoots:Shapes.TorusMeridianAndInnerLongitude:Shapes.YcbMugHandleLoop'
 "$BUILD_DIR/test/test_grasp_frames"
 "$BUILD_DIR/test/test_brute_force" --gtest_filter='BruteForce.RandomComplexesAgainstReference'
 echo "tsan: no ThreadSanitizer report"

@@ -104,10 +104,13 @@ struct ShortestBasisOptions
    *  the component's classes (the next level, at twice its radius, certifies them).
    *  Does not change the result, only the time (0: always probe; SIZE_MAX: never). */
   std::size_t sparse_probe_min_roots = 1024;
-  /** \brief Roots come from thin cocycle supports: besides the shortest-path trees'
-   *  cocycles, the annotation itself after this many passes of a greedy vertex
-   *  relabelling that thins its support (each class takes the thinner). -1: the trees'
-   *  cocycles only. Does not change the result, only the time. */
+  /** \brief Roots come from cocycle supports (every loop of a class not yet certified
+   *  has an edge there); thinner supports mean fewer roots. With n >= 0, the annotation
+   *  is first thinned by n passes of a greedy vertex relabelling (0: taken as it is);
+   *  the sparse levels then take their roots from it alone, and dense levels with more
+   *  than 8 classes add it to the shortest-path trees' cocycles (each class takes the
+   *  thinnest). Negative: the trees' cocycles only. Does not change the result, only
+   *  the time. */
   int cocycle_passes = 3;
 };
 
