@@ -641,8 +641,10 @@ public:
   void
   clear()
   {
-    for (auto& b : buckets_)
-      b.clear();
+    for (std::uint64_t m = used_; m; m &= m - 1)
+      buckets_[__builtin_ctzll(m)].clear();
+    buckets_[64].clear();
+    used_ = 0;
     last_ = 0;
     size_ = 0;
   }
@@ -655,7 +657,7 @@ public:
   push(double key, int value)
   {
     const std::uint64_t k = bits(key);
-    buckets_[bucketOf(k)].push_back({k, value});
+    put(bucketOf(k), {k, value});
     ++size_;
   }
   /** Pops a minimum; returns its key and value. */
@@ -663,19 +665,24 @@ public:
   pop()
   {
     if (buckets_[0].empty()) {
-      std::size_t i = 1;
-      while (buckets_[i].empty())
-        ++i;
+      // The first non-empty bucket (a bit per bucket: with double keys the scan would
+      // pass some 40 empty ones, the mantissa's high bits, every time).
+      const std::uint64_t rest = used_ & ~std::uint64_t(1);
+      const std::size_t i = rest ? static_cast<std::size_t>(__builtin_ctzll(rest)) : 64;
       std::uint64_t m = buckets_[i][0].first;
       for (const auto& e : buckets_[i])
         m = std::min(m, e.first);
       last_ = m;
+      if (i < 64)
+        used_ &= ~(std::uint64_t(1) << i);
       for (const auto& e : buckets_[i])
-        buckets_[bucketOf(e.first)].push_back(e);
+        put(bucketOf(e.first), e); // to a lower bucket than i
       buckets_[i].clear();
     }
     const auto e = buckets_[0].back();
     buckets_[0].pop_back();
+    if (buckets_[0].empty())
+      used_ &= ~std::uint64_t(1);
     --size_;
     double key;
     std::memcpy(&key, &e.first, sizeof(key));
@@ -695,7 +702,15 @@ private:
   {
     return k == last_ ? 0 : static_cast<std::size_t>(64 - __builtin_clzll(k ^ last_));
   }
+  void
+  put(std::size_t b, std::pair<std::uint64_t, int> e)
+  {
+    buckets_[b].push_back(e);
+    if (b < 64)
+      used_ |= std::uint64_t(1) << b;
+  }
   std::vector<std::pair<std::uint64_t, int>> buckets_[65];
+  std::uint64_t used_ = 0; // bit b: buckets_[b] is not empty (b < 64)
   std::uint64_t last_ = 0;
   std::size_t size_ = 0;
 };
@@ -2660,10 +2675,10 @@ computeShortestBasis(const LoopComplex& c,
         rho = std::min(rho, L / 2);
         const double certified_length = 2 * rho;
         if (debug)
-          std::fprintf(stderr, "  level %zu: rho %.4g, g %d, support %zu, roots %zu (skipped so far %zu, far %zu, per class %zu), settled so far %zu, L %.4g, %.1f ms\n",
+          std::fprintf(stderr, "  level %zu: rho %.4g, g %d, support %zu, roots %zu (skipped so far %zu, far %zu, per class %zu), settled so far %zu, candidates %zu, L %.4g, %.1f ms\n",
                        out.stats.levels, rho, gq, support.size(), roots.size(),
                        out.stats.skipped_roots, out.stats.far_skipped_roots, out.stats.class_skipped_roots,
-                       out.stats.settled_vertices, L, msSince(t1));
+                       out.stats.settled_vertices, out.stats.candidates, L, msSince(t1));
         if (certified_length >= L) {
           for (const auto& b : basis)
             accepted.push_back(b.first);
@@ -2748,6 +2763,9 @@ computeShortestBasis(const LoopComplex& c,
     // w / 2 + l / 2 of the root, and the tree up to there is the tree of any larger
     // radius restricted to it.
     const double longest_edge = c.edges.empty() ? 0.0 : c.edges.back().length;
+    std::size_t trace_settled = 0;
+    if (debug)
+      std::fprintf(stderr, "  before tracing: search so far %.1f ms\n", msSince(t1));
     std::vector<std::size_t> by_root(basis.size());
     std::iota(by_root.begin(), by_root.end(), std::size_t(0));
     std::stable_sort(by_root.begin(), by_root.end(), [&](std::size_t a, std::size_t b) {
@@ -2758,13 +2776,15 @@ computeShortestBasis(const LoopComplex& c,
       double reach = 0;
       while (j < by_root.size() && basis[by_root[j]].first.root == basis[by_root[i]].first.root)
         reach = std::max(reach, basis[by_root[j++]].first.weight);
-      ts.run(basis[by_root[i]].first.root, reach / 2 + longest_edge, nullptr, nullptr, nullptr);
+      trace_settled += ts.run(basis[by_root[i]].first.root, reach / 2 + longest_edge, nullptr, nullptr, nullptr);
       for (; i < j; ++i) {
         ShortLoop loop = traceCandidate(c, comp, ts, basis[by_root[i]].first);
         loop.component = k;
         out.loops.push_back(std::move(loop));
       }
     }
+    if (debug)
+      std::fprintf(stderr, "  loops traced (%zu settled): search so far %.1f ms\n", trace_settled, msSince(t1));
     for (int v : comp.vertices)
       global_to_local[static_cast<std::size_t>(v)] = -1;
   }
