@@ -795,6 +795,8 @@ public:
       slot_[vs] = static_cast<int>(order_.size());
       order_.push_back(v);
       ++settled;
+      if (stop_left_ > 0 && stop_mark_[vs] && --stop_left_ == 0)
+        break; // runUntil: every target settled
       if (!pool) {
         // Tree only (tracing): no classes, no candidates.
         const double dv0 = dist_[vs];
@@ -876,6 +878,27 @@ public:
         heap_.push(nd, w);
       }
     }
+    return settled;
+  }
+
+  /** A plain tree (no classes) of \a root, grown until every vertex of \a targets is
+   *  settled or the radius is reached. It is the settled part of the tree of any larger
+   *  radius (Dijkstra settles in the same order however far it goes on), so its paths
+   *  to the targets are that tree's paths. Returns the settled count. */
+  std::size_t
+  runUntil(int root, double radius, const std::vector<int>& targets)
+  {
+    stop_mark_.resize(n_, 0);
+    stop_left_ = 0;
+    for (int t : targets)
+      if (!stop_mark_[static_cast<std::size_t>(t)]) {
+        stop_mark_[static_cast<std::size_t>(t)] = 1;
+        ++stop_left_;
+      }
+    const std::size_t settled = run(root, radius, nullptr, nullptr, nullptr);
+    for (int t : targets)
+      stop_mark_[static_cast<std::size_t>(t)] = 0;
+    stop_left_ = 0;
     return settled;
   }
 
@@ -974,6 +997,8 @@ private:
   std::vector<int> order_;
   std::vector<Word> classes_;
   RadixHeap heap_;
+  std::vector<char> stop_mark_; // runUntil's targets
+  std::size_t stop_left_ = 0;   // targets not settled yet (0: no stop)
   double best_weight_ = kInf;
   int track_bits_ = 0;
   std::array<double, kTrackedBits> best_bit_{};
@@ -2767,6 +2792,7 @@ computeShortestBasis(const LoopComplex& c,
     if (debug)
       std::fprintf(stderr, "  before tracing: search so far %.1f ms\n", msSince(t1));
     std::vector<std::size_t> by_root(basis.size());
+    std::vector<int> ends;
     std::iota(by_root.begin(), by_root.end(), std::size_t(0));
     std::stable_sort(by_root.begin(), by_root.end(), [&](std::size_t a, std::size_t b) {
       return basis[a].first.root < basis[b].first.root;
@@ -2774,9 +2800,15 @@ computeShortestBasis(const LoopComplex& c,
     for (std::size_t i = 0; i < by_root.size();) {
       std::size_t j = i;
       double reach = 0;
-      while (j < by_root.size() && basis[by_root[j]].first.root == basis[by_root[i]].first.root)
-        reach = std::max(reach, basis[by_root[j++]].first.weight);
-      trace_settled += ts.run(basis[by_root[i]].first.root, reach / 2 + longest_edge, nullptr, nullptr, nullptr);
+      ends.clear();
+      while (j < by_root.size() && basis[by_root[j]].first.root == basis[by_root[i]].first.root) {
+        const Candidate& cd = basis[by_root[j++]].first;
+        reach = std::max(reach, cd.weight);
+        ends.push_back(cd.u);
+        ends.push_back(cd.v);
+      }
+      // (Only until the loops' ends are settled: most trees stop well inside that reach.)
+      trace_settled += ts.runUntil(basis[by_root[i]].first.root, reach / 2 + longest_edge, ends);
       for (; i < j; ++i) {
         ShortLoop loop = traceCandidate(c, comp, ts, basis[by_root[i]].first);
         loop.component = k;
