@@ -2368,6 +2368,13 @@ computeShortestBasis(const LoopComplex& c,
           roots = vertexCover(support, sdeg, chosen);
           if (debug)
             std::fprintf(stderr, "    supports: search so far %.1f ms\n", msSince(t1));
+          if (debug && gq <= 8)
+            for (int j = 0; j < gq; ++j) {
+              std::fprintf(stderr, "      class %d: support of each representative", j);
+              for (int t = 0; t < K; ++t)
+                std::fprintf(stderr, " %zu%s", count[static_cast<std::size_t>(t * gq + j)], t == pick[static_cast<std::size_t>(j)] ? "*" : "");
+              std::fprintf(stderr, "\n");
+            }
         }
         // Far-cut bounds. A closed walk with bit j contains an edge of the support of
         // bit j of every tree's representative, so through root r it is at least
