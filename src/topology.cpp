@@ -931,9 +931,21 @@ class MultiSourceSearch
 public:
   explicit MultiSourceSearch(const Component& comp) : c_(comp), dist_(comp.vertices.size(), kInf) {}
 
+  /** Distances from \a sources up to \a radius. With \a targets, the search stops once
+   *  they are all settled: then only their distances (and those of the vertices settled
+   *  before them) are final; the others may be too large. */
   const std::vector<double>&
-  run(const std::vector<int>& sources, double radius)
+  run(const std::vector<int>& sources, double radius, const std::vector<int>* targets = nullptr)
   {
+    std::size_t left = 0;
+    if (targets) {
+      mark_.resize(dist_.size(), 0);
+      for (int t : *targets)
+        if (!mark_[static_cast<std::size_t>(t)]) {
+          mark_[static_cast<std::size_t>(t)] = 1;
+          ++left;
+        }
+    }
     for (int v : touched_)
       dist_[static_cast<std::size_t>(v)] = kInf;
     touched_.clear();
@@ -949,6 +961,9 @@ public:
       const std::size_t vs = static_cast<std::size_t>(top.second);
       if (top.first > dist_[vs])
         continue;
+      ++settled_;
+      if (left > 0 && mark_[vs] && --left == 0)
+        break;
       for (int i = c_.offsets[vs]; i < c_.offsets[vs + 1]; ++i) {
         const std::size_t ws = static_cast<std::size_t>(c_.arcs[static_cast<std::size_t>(i)].to);
         const double nd = top.first + c_.arcs[static_cast<std::size_t>(i)].len;
@@ -960,12 +975,23 @@ public:
         heap_.push(nd, static_cast<int>(ws));
       }
     }
+    if (targets)
+      for (int t : *targets)
+        mark_[static_cast<std::size_t>(t)] = 0;
     return dist_;
+  }
+  /** Vertices settled by all runs so far. */
+  std::size_t
+  settledTotal() const
+  {
+    return settled_;
   }
 
 private:
   const Component& c_;
   std::vector<double> dist_;
+  std::vector<char> mark_; // the targets of the current run
+  std::size_t settled_ = 0;
   std::vector<int> touched_;
   RadixHeap heap_;
 };
@@ -2414,8 +2440,10 @@ computeShortestBasis(const LoopComplex& c,
                   sources.push_back(se.x);
                   sources.push_back(se.y);
                 }
-              const std::vector<double>& dj = m.run(sources, far_radius);
               const auto& rj = roots_of[static_cast<std::size_t>(j)];
+              // Without corridors only the roots' distances are read: the search stops
+              // once they are all settled (when they are all within the radius).
+              const std::vector<double>& dj = m.run(sources, far_radius, corridors ? nullptr : &rj);
               task.lb.resize(rj.size());
               for (std::size_t i = 0; i < rj.size(); ++i)
                 task.lb[i] = 2 * dj[static_cast<std::size_t>(rj[i])];
@@ -2465,8 +2493,13 @@ computeShortestBasis(const LoopComplex& c,
             }
           }
         }
-        if (debug)
-          std::fprintf(stderr, "    supports and far cuts: search so far %.1f ms\n", msSince(t1));
+        if (debug) {
+          std::size_t far_settled = ms.settledTotal();
+          for (const auto& f : far_searches)
+            far_settled += f->settledTotal();
+          std::fprintf(stderr, "    supports and far cuts (far cuts' settled vertices so far %zu): search so far %.1f ms\n",
+                       far_settled, msSince(t1));
+        }
         double radius = rho;
         // Lower bounds on the shortest closed walk with a non-zero class through each
         // vertex: a walk through q of length s, with a detour to root r and back, is one
