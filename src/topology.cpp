@@ -51,6 +51,7 @@ constexpr double kBoundSlack = 0.03;
 /** Roots per block on such levels: small, so that the bounds of a block reach the
  *  next soon (the roots go to the workers one by one). */
 constexpr std::size_t kClassRootBlock = 8;
+
 /** Sparse levels run at radius rho0, 2 rho0, ... up to this many rho0. */
 constexpr double kSparseLevels = 4.5;
 /** The first sparse level's probe takes every kSparseSample-th root (see
@@ -510,6 +511,19 @@ public:
       }
       h = (h + 1) & (cap_ - 1);
     }
+  }
+
+  /** The weight of the lightest candidate of class \a key (infinity if none). */
+  double
+  weightOf(const Word* key) const
+  {
+    std::size_t h = hash(key) & (cap_ - 1);
+    while (vals_[h].root >= 0) {
+      if (std::memcmp(&keys_[h * w_], key, w_ * sizeof(Word)) == 0)
+        return vals_[h].weight;
+      h = (h + 1) & (cap_ - 1);
+    }
+    return kInf;
   }
 
   template <typename F>
@@ -2150,9 +2164,52 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<std::vector<Word>> tree_bits;
       std::vector<int> pick;                           // per class: its thinnest tree
       std::vector<std::vector<Word>> support_mask;     // per support edge: its classes
+      std::vector<int> root_order;      // the roots when root_classes was filled
+      std::vector<Word> root_classes;   // per root (row root_class_row[r]): its classes
+      std::vector<int> root_class_row(static_cast<std::size_t>(nc), -1);
+      std::vector<double> class_cap;    // per class: half its lightest unit-class cycle
+      std::vector<double> block_cap;    // per root of a block: its tree's radius cap
+      const bool class_caps_on = options.unit_class_caps;
       int supports_valid_for_K = -1;                   // -1: to be computed
       bool far_cache_valid = false;   // the far cuts (and per-class bounds) of the last level serve again
       double far_cache_radius = 0.0;  // their radius
+      // A linear map of the class space (T[id]: the image of e_id, Wn words; m classes)
+      // applied to the annotation, the trees' potentials and the pool (candidates that
+      // vanish are dropped: in the quotient by span(A) they are in span(A)).
+      auto transformClasses = [&](const std::vector<Word>& T, std::size_t Wn, int m) {
+        projectAnnotation(comp, T, Wn, m);
+        supports_valid_for_K = -1;
+        auto project = [&](const Word* x, Word* y) {
+          std::fill(y, y + Wn, Word(0));
+          for (std::size_t w = 0; w < Wq; ++w)
+            for (Word bits = x[w]; bits; bits &= bits - 1) {
+              const std::size_t id = w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits));
+              for (std::size_t z = 0; z < Wn; ++z)
+                y[z] ^= T[id * Wn + z];
+            }
+        };
+        std::vector<Word> yout(Wn);
+        for (auto& Pt : P) {
+          std::vector<Word> pn(static_cast<std::size_t>(nc) * Wn);
+          for (int x = 0; x < nc; ++x)
+            project(&Pt[static_cast<std::size_t>(x) * Wq], &pn[static_cast<std::size_t>(x) * Wn]);
+          Pt.swap(pn);
+        }
+        CandidatePool npool(Wn);
+        pool.forEach([&](const Word* key, const Candidate& cand) {
+          project(key, yout.data());
+          for (std::size_t z = 0; z < Wn; ++z)
+            if (yout[z]) {
+              npool.offer(yout.data(), cand);
+              break;
+            }
+        });
+        pool = std::move(npool);
+        gq = m;
+        Wq = Wn;
+        basis = greedyBasis(pool, Wq, gq);
+        L = basis.back().first.weight;
+      };
       while (true) {
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
         for (auto& hl : helper_lower)
@@ -2209,6 +2266,7 @@ computeShortestBasis(const LoopComplex& c,
           {
             std::vector<std::size_t> count;
             std::vector<std::pair<int, int>> support; // K == 1
+            std::vector<Word> support_bits;           // K == 1: their classes
             std::vector<std::vector<SupportEdge>> tree_support;
             std::vector<std::vector<Word>> tree_bits;
           };
@@ -2241,6 +2299,7 @@ computeShortestBasis(const LoopComplex& c,
                   if (nonzero && K == 1) {
                     // One tree: its representatives are the cocycles; no masks needed.
                     part.support.emplace_back(x, y);
+                    part.support_bits.insert(part.support_bits.end(), vv.begin(), vv.end());
                   }
                   else if (nonzero) {
                     auto& tb = part.tree_bits[static_cast<std::size_t>(t)];
@@ -2250,10 +2309,14 @@ computeShortestBasis(const LoopComplex& c,
                 }
               }
           });
+          support_mask.clear();
           for (SupportPart& part : parts) {
             for (std::size_t q = 0; q < count.size(); ++q)
               count[q] += part.count[q];
-            for (const auto& e : part.support) {
+            for (std::size_t k = 0; k < part.support.size(); ++k) {
+              const auto& e = part.support[k];
+              support_mask.emplace_back(part.support_bits.begin() + static_cast<std::ptrdiff_t>(k * Wq),
+                                        part.support_bits.begin() + static_cast<std::ptrdiff_t>((k + 1) * Wq));
               support.push_back(e);
               ++sdeg[static_cast<std::size_t>(e.first)];
               ++sdeg[static_cast<std::size_t>(e.second)];
@@ -2297,7 +2360,6 @@ computeShortestBasis(const LoopComplex& c,
             }
           std::sort(chosen_edges.begin(), chosen_edges.end(),
                     [](const auto& p, const auto& q) { return p.first < q.first; });
-          support_mask.clear();
           for (auto& ce : chosen_edges) {
             if (!support.empty() && support.back() == ce.first) {
               for (std::size_t w = 0; w < Wq; ++w)
@@ -2313,6 +2375,20 @@ computeShortestBasis(const LoopComplex& c,
           // covers most uncovered support edges). Both ends of an edge lie on every cycle
           // through it, so either end serves as its root.
           roots = vertexCover(support, sdeg, chosen);
+          // The classes each root stands for (those of the support edges at it).
+          for (int r : root_order)
+            root_class_row[static_cast<std::size_t>(r)] = -1;
+          root_order = roots;
+          for (std::size_t i = 0; i < roots.size(); ++i)
+            root_class_row[static_cast<std::size_t>(roots[i])] = static_cast<int>(i);
+          root_classes.assign(roots.size() * Wq, Word(0));
+          for (std::size_t k = 0; k < support.size(); ++k)
+            for (int end : {support[k].first, support[k].second}) {
+              const int ri = root_class_row[static_cast<std::size_t>(end)];
+              if (ri >= 0)
+                for (std::size_t w = 0; w < Wq; ++w)
+                  root_classes[static_cast<std::size_t>(ri) * Wq + w] |= support_mask[k][w];
+            }
           if (debug)
             std::fprintf(stderr, "    supports: search so far %.1f ms\n", msSince(t1));
           if (debug && gq <= 8)
@@ -2547,6 +2623,37 @@ computeShortestBasis(const LoopComplex& c,
           }
           if (block.empty())
             continue;
+          // Unit-class caps (levels without per-class bounds). For a cycle z_j of class
+          // e_j (the lightest the pool holds, weight w_j), a loop C of a shortest basis
+          // is independent of every cycle lighter than it, so C pairs to 1 with some
+          // bit j whose z_j is no lighter than C (or that has no z_j): a root standing
+          // only for classes j needs a radius of max_j min(radius, w_j / 2).
+          block_cap.assign(block.size(), kInf);
+          if (!per_class && class_caps_on) {
+            class_cap.assign(static_cast<std::size_t>(gq), radius);
+            std::vector<Word> unit(Wq, Word(0));
+            for (int j = 0; j < gq; ++j) {
+              unit[static_cast<std::size_t>(j) >> 6] = Word(1) << (j & 63);
+              class_cap[static_cast<std::size_t>(j)] = std::min(radius, pool.weightOf(unit.data()) / 2);
+              unit[static_cast<std::size_t>(j) >> 6] = 0;
+            }
+            for (std::size_t i = 0; i < block.size(); ++i) {
+              const int row = root_class_row[static_cast<std::size_t>(block[i])];
+              if (row < 0)
+                continue;
+              double cap = 0.0;
+              bool any = false;
+              for (std::size_t w = 0; w < Wq; ++w)
+                for (Word bits = root_classes[static_cast<std::size_t>(row) * Wq + w]; bits; bits &= bits - 1) {
+                  cap = std::max(cap, class_cap[w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))]);
+                  any = true;
+                }
+              if (any && cap < radius) {
+                block_cap[i] = cap;
+                ++out.stats.capped_roots;
+              }
+            }
+          }
           const double block_radius = radius;
           const double search_radius = radius * (1 + (slack_on ? slack : 0.0));
           std::vector<CandidatePool> lpools(static_cast<std::size_t>(nthreads), CandidatePool(Wq));
@@ -2584,7 +2691,8 @@ computeShortestBasis(const LoopComplex& c,
                 pot.at_root.push_back(static_cast<double>(fj[static_cast<std::size_t>(r) * cnt + k]));
             }
             const bool use_pot = !pot.groups.empty() && !empty_group;
-            settled_t[t] += tt.run(r, kInf, &lpools[t], &search_radius, &cand_t[t], use_pot ? &pot : nullptr);
+            const double root_cap = block_cap[i];
+            settled_t[t] += tt.run(r, root_cap, &lpools[t], &search_radius, &cand_t[t], use_pot ? &pot : nullptr);
             if (per_class) {
               // Per class j of r: s_j = the shortest walk through r with bit j, or
               // "> 2 search_radius" when there is none that short. A walk through q
@@ -2619,7 +2727,7 @@ computeShortestBasis(const LoopComplex& c,
             // With a corridor, the lightest candidate is the shortest walk through r
             // only when r stands for every class.
             const double sr = use_pot && !all_classes ? kInf : tt.bestWeight();
-            if (sr <= 2 * search_radius)
+            if (sr <= 2 * std::min(search_radius, root_cap))
               for (int q : tt.settledOrder()) {
                 const double lb = sr - 2 * tt.dist(q);
                 if (lb > low[static_cast<std::size_t>(q)]) {
@@ -2661,10 +2769,10 @@ computeShortestBasis(const LoopComplex& c,
         rho = std::min(rho, L / 2);
         const double certified_length = 2 * rho;
         if (debug)
-          std::fprintf(stderr, "  level %zu: rho %.4g, g %d, support %zu, roots %zu (skipped so far %zu, far %zu, per class %zu), settled so far %zu, candidates %zu, L %.4g, %.1f ms\n",
+          std::fprintf(stderr, "  level %zu: rho %.4g, g %d, support %zu, roots %zu (skipped so far %zu, far %zu, per class %zu, capped %zu), settled so far %zu, candidates %zu, L %.4g, %.1f ms\n",
                        out.stats.levels, rho, gq, support.size(), roots.size(),
                        out.stats.skipped_roots, out.stats.far_skipped_roots, out.stats.class_skipped_roots,
-                       out.stats.settled_vertices, out.stats.candidates, L, msSince(t1));
+                       out.stats.capped_roots, out.stats.settled_vertices, out.stats.candidates, L, msSince(t1));
         if (certified_length >= L) {
           for (const auto& b : basis)
             accepted.push_back(b.first);
@@ -2697,39 +2805,7 @@ computeShortestBasis(const LoopComplex& c,
         std::size_t Wn = 0;
         int m = 0;
         const std::vector<Word> T = quotientFromEchelon(sparse_rows, pivot_row, gq, Wn, m);
-        projectAnnotation(comp, T, Wn, m);
-        supports_valid_for_K = -1;
-        auto project = [&](const Word* x, Word* y) {
-          std::fill(y, y + Wn, Word(0));
-          for (std::size_t w = 0; w < Wq; ++w)
-            for (Word bits = x[w]; bits; bits &= bits - 1) {
-              const std::size_t id = w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits));
-              for (std::size_t z = 0; z < Wn; ++z)
-                y[z] ^= T[id * Wn + z];
-            }
-        };
-        std::vector<Word> yout(Wn);
-        // Root classes, and the pool (candidates that vanish are in span(A)).
-        for (auto& Pt : P) {
-          std::vector<Word> pn(static_cast<std::size_t>(nc) * Wn);
-          for (int x = 0; x < nc; ++x)
-            project(&Pt[static_cast<std::size_t>(x) * Wq], &pn[static_cast<std::size_t>(x) * Wn]);
-          Pt.swap(pn);
-        }
-        CandidatePool npool(Wn);
-        pool.forEach([&](const Word* key, const Candidate& cand) {
-          project(key, yout.data());
-          for (std::size_t z = 0; z < Wn; ++z)
-            if (yout[z]) {
-              npool.offer(yout.data(), cand);
-              break;
-            }
-        });
-        pool = std::move(npool);
-        gq = m;
-        Wq = Wn;
-        basis = greedyBasis(pool, Wq, gq);
-        L = basis.back().first.weight;
+        transformClasses(T, Wn, m);
       }
       basis.clear();
       for (const auto& a : accepted)

@@ -585,6 +585,7 @@ struct CaseInfo
   int dimension = -1;
   std::size_t edges = 0;
   bool approx_longer = false; // approximate mode found a strictly longer basis
+  std::size_t capped_roots = 0; // roots whose trees the unit-class caps shortened
 };
 
 /** Checks of the pairs that need no threshold sweep. */
@@ -656,6 +657,8 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
   ShortestBasisResult res;
   ShortestBasisOptions opt;
   computeShortestBasis(k, opt, res);
+  if (info)
+    info->capped_roots = res.stats.capped_roots;
   if (!res.exact)
     errors.push_back("exact mode reports exact == false");
   if (res.rank != g)
@@ -872,6 +875,9 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
       o2.threads = uniformInt(*rng, 1, 4);
       o2.parallel_min_vertices = 0;
     }
+    // Half of the time with the roots' unit-class caps off (on in the main run above).
+    if (uniformInt(*rng, 0, 1) == 1)
+      o2.unit_class_caps = false;
     ShortestBasisResult r2;
     computeShortestBasis(k, o2, r2);
     std::vector<double> l2;
@@ -887,6 +893,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
                        (o2.sparse_probe_min_roots == 0 ? " (probed)" : "") +
                        (o2.dense_words_max == 0 ? " (cocycle passes " + std::to_string(o2.cocycle_passes) + ")" : std::string()) +
                        (o2.parallel_min_vertices == 0 ? " (" + std::to_string(o2.threads) + " workers)" : std::string()) +
+                       (o2.unit_class_caps ? "" : " (no unit-class caps)") +
                        ": expected lengths " + fmtList(ref.weights) + ", got " + fmtList(l2));
     if (!independentModBoundaries(k, r2.loops))
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +
@@ -1256,6 +1263,8 @@ TEST(BruteForce, RandomComplexesAgainstReference)
   int g0 = 0, g1 = 0, g2_5 = 0, g_big = 0, g_ge3 = 0;
   int disconnected = 0, disconnected_loops = 0, multi_component_loops = 0;
   int max_g = 0, num_cases = 0, failures = 0, approx_longer = 0;
+  std::size_t capped_roots = 0;
+  int capped_cases = 0;
   std::map<int, int> dims;
   std::map<std::string, int> kinds;
   std::map<std::string, std::array<int, 4>> kind_g; // g = 0, 1, 2..5, > 5
@@ -1310,6 +1319,8 @@ TEST(BruteForce, RandomComplexesAgainstReference)
         ++disconnected_loops;
     }
     approx_longer += info.approx_longer;
+    capped_roots += info.capped_roots;
+    capped_cases += info.capped_roots > 0;
     if (info.components_with_loops > 1)
       ++multi_component_loops;
     if (!errors.empty()) {
@@ -1334,6 +1345,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
          << " (with g > 0: " << disconnected_loops
          << ", loops in >= 2 components: " << multi_component_loops << "); max edges "
          << max_edges << "; approximate mode strictly longer: " << approx_longer
+         << "; unit-class caps: " << capped_roots << " roots in " << capped_cases << " complexes"
          << "; dimensions:";
   for (const auto& [dim, c] : dims)
     report << " " << dim << ":" << c;
@@ -1356,6 +1368,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     EXPECT_GE(multi_component_loops, 15);
     EXPECT_GE(g0, 20);
     EXPECT_GE(g1, 20);
+    EXPECT_GE(capped_cases, 20); // the caps' path is reached, and checked above
   }
   EXPECT_EQ(failures, 0);
 }
