@@ -315,7 +315,7 @@ main(int argc, char** argv)
   if (no_probe)
     opt.sparse_probe_min_roots = std::numeric_limits<std::size_t>::max();
   opt.cocycle_passes = cocycle_passes;
-  opt.unit_class_caps = !no_caps;
+  opt.class_caps = !no_caps;
   ShortestBasisResult res;
   const double cpu1 = cpuMs();
   computeShortestBasis(c, opt, res);

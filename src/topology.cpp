@@ -513,19 +513,6 @@ public:
     }
   }
 
-  /** The weight of the lightest candidate of class \a key (infinity if none). */
-  double
-  weightOf(const Word* key) const
-  {
-    std::size_t h = hash(key) & (cap_ - 1);
-    while (vals_[h].root >= 0) {
-      if (std::memcmp(&keys_[h * w_], key, w_ * sizeof(Word)) == 0)
-        return vals_[h].weight;
-      h = (h + 1) & (cap_ - 1);
-    }
-    return kInf;
-  }
-
   template <typename F>
   void
   forEach(F f) const
@@ -1119,6 +1106,49 @@ greedyBasis(const CandidatePool& pool, std::size_t words, int g)
     }
   }
   return accepted;
+}
+
+/** Per class j: half the weight of the heaviest loop of \a basis (g loops, sorted by
+ *  weight, keys of \a words words, independent) in the expansion of the unit vector e_j
+ *  in that basis; e_j is in the span of the cycles up to that weight, and of none
+ *  lighter. Gauss-Jordan on [key_i | e_i]. Empty if \a basis is not a basis. */
+std::vector<double>
+expansionCaps(const std::vector<std::pair<Candidate, std::vector<Word>>>& basis, int g, std::size_t words)
+{
+  const std::size_t n = static_cast<std::size_t>(g);
+  if (basis.size() != n)
+    return {};
+  const std::size_t W2 = 2 * words;
+  std::vector<Word> M(n * W2, Word(0));
+  for (std::size_t i = 0; i < n; ++i) {
+    std::memcpy(&M[i * W2], basis[i].second.data(), words * sizeof(Word));
+    M[i * W2 + words + (i >> 6)] |= Word(1) << (i & 63);
+  }
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::size_t cw = c >> 6;
+    const Word cb = Word(1) << (c & 63);
+    std::size_t p = c;
+    while (p < n && !(M[p * W2 + cw] & cb))
+      ++p;
+    if (p == n)
+      return {};
+    if (p != c)
+      std::swap_ranges(M.begin() + static_cast<std::ptrdiff_t>(p * W2), M.begin() + static_cast<std::ptrdiff_t>((p + 1) * W2),
+                       M.begin() + static_cast<std::ptrdiff_t>(c * W2));
+    for (std::size_t r = 0; r < n; ++r)
+      if (r != c && (M[r * W2 + cw] & cb))
+        for (std::size_t w = cw; w < W2; ++w)
+          M[r * W2 + w] ^= M[c * W2 + w];
+  }
+  // Row c is now [e_c | the loops whose keys sum to e_c]; the last of them is the heaviest.
+  std::vector<double> cap(n, 0.0);
+  for (std::size_t c = 0; c < n; ++c)
+    for (std::size_t w = words; w-- > 0;)
+      if (const Word x = M[c * W2 + words + w]) {
+        cap[c] = basis[w * 64 + 63 - static_cast<std::size_t>(__builtin_clzll(x))].first.weight / 2;
+        break;
+      }
+  return cap;
 }
 
 Component
@@ -2167,9 +2197,9 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<int> root_order;      // the roots when root_classes was filled
       std::vector<Word> root_classes;   // per root (row root_class_row[r]): its classes
       std::vector<int> root_class_row(static_cast<std::size_t>(nc), -1);
-      std::vector<double> class_cap;    // per class: half its lightest unit-class cycle
+      std::vector<double> class_cap;    // per class: its cap c_j (see the root blocks)
       std::vector<double> block_cap;    // per root of a block: its tree's radius cap
-      const bool class_caps_on = options.unit_class_caps;
+      const bool class_caps_on = options.class_caps;
       int supports_valid_for_K = -1;                   // -1: to be computed
       bool far_cache_valid = false;   // the far cuts (and per-class bounds) of the last level serve again
       double far_cache_radius = 0.0;  // their radius
@@ -2623,20 +2653,21 @@ computeShortestBasis(const LoopComplex& c,
           }
           if (block.empty())
             continue;
-          // Unit-class caps (levels without per-class bounds). For a cycle z_j of class
-          // e_j (the lightest the pool holds, weight w_j), a loop C of a shortest basis
-          // is independent of every cycle lighter than it, so C pairs to 1 with some
-          // bit j whose z_j is no lighter than C (or that has no z_j): a root standing
-          // only for classes j needs a radius of max_j min(radius, w_j / 2).
+          // Class caps (levels without per-class bounds). A loop C of a shortest basis
+          // is independent of every cycle lighter than it (else swapping it for one
+          // of them would give a lighter basis). Expand each unit vector e_j in the
+          // current greedy basis B and let c_j be half the weight of the heaviest loop
+          // in its expansion: the classes j with c_j < |C| / 2 span only classes of
+          // cycles lighter than C, so C pairs to 1 with some class j whose c_j is at
+          // least |C| / 2, and C crosses the support of j at a root standing for j. A
+          // root standing for the classes J needs a radius of max over J of
+          // min(radius, c_j) only.
           block_cap.assign(block.size(), kInf);
           if (!per_class && class_caps_on) {
             class_cap.assign(static_cast<std::size_t>(gq), radius);
-            std::vector<Word> unit(Wq, Word(0));
-            for (int j = 0; j < gq; ++j) {
-              unit[static_cast<std::size_t>(j) >> 6] = Word(1) << (j & 63);
-              class_cap[static_cast<std::size_t>(j)] = std::min(radius, pool.weightOf(unit.data()) / 2);
-              unit[static_cast<std::size_t>(j) >> 6] = 0;
-            }
+            const std::vector<double> ec = expansionCaps(basis, gq, Wq);
+            for (std::size_t j = 0; j < ec.size(); ++j)
+              class_cap[j] = std::min(radius, ec[j]);
             for (std::size_t i = 0; i < block.size(); ++i) {
               const int row = root_class_row[static_cast<std::size_t>(block[i])];
               if (row < 0)

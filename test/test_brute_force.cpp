@@ -585,7 +585,7 @@ struct CaseInfo
   int dimension = -1;
   std::size_t edges = 0;
   bool approx_longer = false; // approximate mode found a strictly longer basis
-  std::size_t capped_roots = 0; // roots whose trees the unit-class caps shortened
+  std::size_t capped_roots = 0; // roots whose trees the class caps shortened
 };
 
 /** Checks of the pairs that need no threshold sweep. */
@@ -875,9 +875,9 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
       o2.threads = uniformInt(*rng, 1, 4);
       o2.parallel_min_vertices = 0;
     }
-    // Half of the time with the roots' unit-class caps off (on in the main run above).
+    // Half of the time with the roots' class caps off (on in the main run above).
     if (uniformInt(*rng, 0, 1) == 1)
-      o2.unit_class_caps = false;
+      o2.class_caps = false;
     ShortestBasisResult r2;
     computeShortestBasis(k, o2, r2);
     std::vector<double> l2;
@@ -893,7 +893,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
                        (o2.sparse_probe_min_roots == 0 ? " (probed)" : "") +
                        (o2.dense_words_max == 0 ? " (cocycle passes " + std::to_string(o2.cocycle_passes) + ")" : std::string()) +
                        (o2.parallel_min_vertices == 0 ? " (" + std::to_string(o2.threads) + " workers)" : std::string()) +
-                       (o2.unit_class_caps ? "" : " (no unit-class caps)") +
+                       (o2.class_caps ? "" : " (no class caps)") +
                        ": expected lengths " + fmtList(ref.weights) + ", got " + fmtList(l2));
     if (!independentModBoundaries(k, r2.loops))
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +
@@ -1345,7 +1345,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
          << " (with g > 0: " << disconnected_loops
          << ", loops in >= 2 components: " << multi_component_loops << "); max edges "
          << max_edges << "; approximate mode strictly longer: " << approx_longer
-         << "; unit-class caps: " << capped_roots << " roots in " << capped_cases << " complexes"
+         << "; class caps: " << capped_roots << " roots in " << capped_cases << " complexes"
          << "; dimensions:";
   for (const auto& [dim, c] : dims)
     report << " " << dim << ":" << c;

@@ -112,12 +112,14 @@ struct ShortestBasisOptions
    *  thinnest). Negative: the trees' cocycles only. Does not change the result, only
    *  the time. */
   int cocycle_passes = 3;
-  /** \brief On levels with more than 8 classes left, a root's tree stops at half the
-   *  weight of the lightest known cycle of each unit class it stands for (the largest of
-   *  them), when that is below the level's radius: a loop of a shortest basis is
-   *  independent of all lighter cycles, so some unit class it pairs with has no lighter
-   *  known cycle. Does not change the result, only the time (false: the full radius). */
-  bool unit_class_caps = true;
+  /** \brief On levels with more than 8 classes left, a root's tree stops short of the
+   *  level's radius where its classes allow: a loop of a shortest basis is independent
+   *  of all lighter cycles, so it pairs with some class j whose unit vector, expanded in
+   *  the current greedy basis, needs a basis loop no lighter than itself; a root
+   *  standing for classes J grows to the largest half-weight of those loops over J
+   *  (when below the radius). Does not change the result, only the time (false: the
+   *  full radius). */
+  bool class_caps = true;
 };
 
 /** \brief Work counters of a computeShortestBasis() run (for benchmarks). */
@@ -138,7 +140,7 @@ struct ShortestBasisStats
    *  little past the level's radius) shows its walks to be longer than the level needs. */
   std::size_t class_skipped_roots = 0;
   /** \brief Roots whose trees stopped short of their level's radius by the unit-class
-   *  caps (see ShortestBasisOptions::unit_class_caps). */
+   *  caps (see ShortestBasisOptions::class_caps). */
   std::size_t capped_roots = 0;
   /** \brief First sparse levels probed (see ShortestBasisOptions::sparse_probe_min_roots),
    *  and of those skipped. */
