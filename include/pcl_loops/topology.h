@@ -112,7 +112,8 @@ struct ShortestBasisOptions
    *  thinnest). Negative: the trees' cocycles only. Does not change the result, only
    *  the time. */
   int cocycle_passes = 3;
-  /** \brief On levels with more than 8 classes left, a root's tree stops short of the
+  /** \brief On levels with more than 8 classes left (and on every level of components
+   *  under 1024 vertices, which keep one tree), a root's tree stops short of the
    *  level's radius where its classes allow: a loop of a shortest basis is independent
    *  of all lighter cycles, so it pairs with some class j whose unit vector, expanded in
    *  the current greedy basis, needs a basis loop no lighter than itself; a root
@@ -139,8 +140,8 @@ struct ShortestBasisStats
    *  stand for, the far-cut bound or a detour bound from a nearby root's tree (grown a
    *  little past the level's radius) shows its walks to be longer than the level needs. */
   std::size_t class_skipped_roots = 0;
-  /** \brief Roots whose trees stopped short of their level's radius by the unit-class
-   *  caps (see ShortestBasisOptions::class_caps). */
+  /** \brief Roots whose trees stopped short of their level's radius by the class caps
+   *  (see ShortestBasisOptions::class_caps). */
   std::size_t capped_roots = 0;
   /** \brief First sparse levels probed (see ShortestBasisOptions::sparse_probe_min_roots),
    *  and of those skipped. */
