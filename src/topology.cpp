@@ -51,7 +51,6 @@ constexpr double kBoundSlack = 0.03;
 /** Roots per block on such levels: small, so that the bounds of a block reach the
  *  next soon (the roots go to the workers one by one). */
 constexpr std::size_t kClassRootBlock = 8;
-
 /** Sparse levels run at radius rho0, 2 rho0, ... up to this many rho0. */
 constexpr double kSparseLevels = 4.5;
 /** The first sparse level's probe takes every kSparseSample-th root (see
@@ -2296,10 +2295,13 @@ computeShortestBasis(const LoopComplex& c,
           {
             std::vector<std::size_t> count;
             std::vector<std::pair<int, int>> support; // K == 1
-            std::vector<Word> support_bits;           // K == 1: their classes
+            std::vector<Word> support_bits;           // K == 1: their classes (for the caps)
             std::vector<std::vector<SupportEdge>> tree_support;
             std::vector<std::vector<Word>> tree_bits;
           };
+          // The class caps serve the levels without per-class bounds (one tree, or more
+          // than kTrackedBits classes); they need each root's classes.
+          const bool caps_here = class_caps_on && (K == 1 || gq > kTrackedBits);
           const std::size_t support_workers = parallel ? static_cast<std::size_t>(workers) : 1;
           std::vector<SupportPart> parts(std::max<std::size_t>(1, std::min<std::size_t>(support_workers, static_cast<std::size_t>(nc))));
           runSlices(parts.size(), static_cast<std::size_t>(nc), [&](std::size_t w, std::size_t xb, std::size_t xe) {
@@ -2329,7 +2331,8 @@ computeShortestBasis(const LoopComplex& c,
                   if (nonzero && K == 1) {
                     // One tree: its representatives are the cocycles; no masks needed.
                     part.support.emplace_back(x, y);
-                    part.support_bits.insert(part.support_bits.end(), vv.begin(), vv.end());
+                    if (caps_here)
+                      part.support_bits.insert(part.support_bits.end(), vv.begin(), vv.end());
                   }
                   else if (nonzero) {
                     auto& tb = part.tree_bits[static_cast<std::size_t>(t)];
@@ -2345,7 +2348,8 @@ computeShortestBasis(const LoopComplex& c,
               count[q] += part.count[q];
             for (std::size_t k = 0; k < part.support.size(); ++k) {
               const auto& e = part.support[k];
-              support_mask.emplace_back(part.support_bits.begin() + static_cast<std::ptrdiff_t>(k * Wq),
+              if (caps_here)
+                support_mask.emplace_back(part.support_bits.begin() + static_cast<std::ptrdiff_t>(k * Wq),
                                         part.support_bits.begin() + static_cast<std::ptrdiff_t>((k + 1) * Wq));
               support.push_back(e);
               ++sdeg[static_cast<std::size_t>(e.first)];
@@ -2408,11 +2412,15 @@ computeShortestBasis(const LoopComplex& c,
           // The classes each root stands for (those of the support edges at it).
           for (int r : root_order)
             root_class_row[static_cast<std::size_t>(r)] = -1;
-          root_order = roots;
-          for (std::size_t i = 0; i < roots.size(); ++i)
-            root_class_row[static_cast<std::size_t>(roots[i])] = static_cast<int>(i);
-          root_classes.assign(roots.size() * Wq, Word(0));
-          for (std::size_t k = 0; k < support.size(); ++k)
+          root_order.clear();
+          root_classes.clear();
+          if (caps_here) {
+            root_order = roots;
+            for (std::size_t i = 0; i < roots.size(); ++i)
+              root_class_row[static_cast<std::size_t>(roots[i])] = static_cast<int>(i);
+            root_classes.assign(roots.size() * Wq, Word(0));
+          }
+          for (std::size_t k = 0; k < support.size() && caps_here; ++k)
             for (int end : {support[k].first, support[k].second}) {
               const int ri = root_class_row[static_cast<std::size_t>(end)];
               if (ri >= 0)
