@@ -94,7 +94,7 @@ usage()
   std::fprintf(stderr,
                "usage: pcl_loops_bench --shape torus|mug --points N --factor F\n"
                "                       [--mesh MUG.ply] [--seed S] [--threads N] [--no-sparse-probe]\n"
-               "                       [--cocycle-passes N] [--no-class-caps]\n"
+               "                       [--cocycle-passes N] [--no-class-caps] [--no-root-exclusion]\n"
                "                       [--plain | --approximate |\n"
                "                        --cgal-only | --barcode] [--hand NAME [--min-loop-diameter X]]\n"
                "  --hand: the whole pipeline through the PCL classes (K_d, loops above the\n"
@@ -115,6 +115,7 @@ main(int argc, char** argv)
   int threads = 0;
   bool no_probe = false;
   bool no_caps = false;
+  bool no_exclusion = false;
   int cocycle_passes = ShortestBasisOptions().cocycle_passes;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -151,6 +152,8 @@ main(int argc, char** argv)
       cocycle_passes = std::atoi(next());
     else if (a == "--no-class-caps")
       no_caps = true;
+    else if (a == "--no-root-exclusion")
+      no_exclusion = true;
     else if (a == "--hand")
       hand_name = next();
     else if (a == "--min-loop-diameter")
@@ -316,6 +319,7 @@ main(int argc, char** argv)
     opt.sparse_probe_min_roots = std::numeric_limits<std::size_t>::max();
   opt.cocycle_passes = cocycle_passes;
   opt.class_caps = !no_caps;
+  opt.root_exclusion = !no_exclusion;
   ShortestBasisResult res;
   const double cpu1 = cpuMs();
   computeShortestBasis(c, opt, res);
@@ -333,7 +337,7 @@ main(int argc, char** argv)
               "\"components\":%d,\"rank\":%d,\"basis_length\":%.10g,"
               "\"triangulation_ms\":%.2f,\"extraction_ms\":%.2f,\"delaunay_stage_ms\":%.2f,"
               "\"annotation_ms\":%.2f,\"search_ms\":%.2f,\"loop_stage_ms\":%.2f,"
-              "\"loop_stage_cpu_ms\":%.2f,\"threads\":%d,\"cocycle_passes\":%d,\"roots\":%zu,\"capped_roots\":%zu,\"settled\":%zu,\"complex_bytes\":%zu,"
+              "\"loop_stage_cpu_ms\":%.2f,\"threads\":%d,\"cocycle_passes\":%d,\"roots\":%zu,\"capped_roots\":%zu,\"excluding_roots\":%zu,\"settled\":%zu,\"complex_bytes\":%zu,"
               "\"rss_before_kb\":%ld,\"peak_rss_kb\":%ld,\"peak_above_input_bytes_per_point\":%.1f,"
               "\"delaunay_peak_above_input_bytes_per_point\":%.1f}\n",
               shape.c_str(), pts.size(), factor,
@@ -341,7 +345,7 @@ main(int argc, char** argv)
               c.numVertices(), c.edges.size(), c.triangles.size(), c.num_tetrahedra,
               res.num_components, res.rank, total, ds.triangulation_ms, ds.extraction_ms,
               ms(t0, t1), res.stats.annotation_ms, res.stats.search_ms, ms(t1, t2), loop_cpu,
-              threads, cocycle_passes, res.stats.phase1_roots + res.stats.phase2_roots, res.stats.capped_roots, res.stats.settled_vertices,
+              threads, cocycle_passes, res.stats.phase1_roots + res.stats.phase2_roots, res.stats.capped_roots, res.stats.excluding_roots, res.stats.settled_vertices,
               c.memoryBytes(), rss0, peak,
               1024.0 * static_cast<double>(peak - rss0) / static_cast<double>(pts.size()),
               1024.0 * static_cast<double>(peak_delaunay - rss0) / static_cast<double>(pts.size()));

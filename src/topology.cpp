@@ -477,7 +477,18 @@ struct Candidate
   int u = -1;
   int v = -1;
   int edge = -1; // local edge id of the closing edge
+  int context = -1; // the root exclusion its search ran with (see ExclusionContext), or -1
 };
+
+/** A level's root exclusion, kept for tracing: its searched roots with their places in
+ *  the level's root order and their radii (TreeSearch::exclude). */
+struct ExclusionEntry
+{
+  int vertex;
+  int rank;
+  double radius;
+};
+using ExclusionContext = std::vector<ExclusionEntry>;
 
 /** Open-addressing map: class (W words, non-zero) -> shortest candidate. */
 class CandidatePool
@@ -694,6 +705,7 @@ public:
   {
     reset();
     best_weight_ = kInf;
+    blocked_ = false;
     for (int j = 0; j < track_bits_; ++j)
       best_bit_[static_cast<std::size_t>(j)] = kInf;
     const std::size_t W = c_.words;
@@ -729,6 +741,10 @@ public:
           const double nd = dv0 + c_.arcs[static_cast<std::size_t>(i)].len;
           if (nd > lim || !(nd < dist_[ws]) || (cap && !(nd < cap[ws])))
             continue;
+          if (ex_rank_ && ex_rank_[ws] < ex_own_rank_ && ex_radius_[ws] >= ex_own_radius_) {
+            blocked_ = true;
+            continue;
+          }
           if (dist_[ws] == kInf)
             touched_.push_back(w);
           dist_[ws] = nd;
@@ -771,6 +787,7 @@ public:
               cand.u = w;
               cand.v = v;
               cand.edge = e;
+              cand.context = ex_context_;
               pool->offer(key.data(), cand);
               best_weight_ = std::min(best_weight_, cand.weight);
               for (Word bits = track_bits_ > 0 ? key[0] : Word(0); bits; bits &= bits - 1) {
@@ -786,6 +803,10 @@ public:
         const double nd = dv + c_.arcs[static_cast<std::size_t>(i)].len;
         if (nd > lim || !(nd < dist_[ws]))
           continue; // never settled in this run, or not shorter
+        if (ex_rank_ && ex_rank_[ws] < ex_own_rank_ && ex_radius_[ws] >= ex_own_radius_) {
+          blocked_ = true;
+          continue;
+        }
         // Outside the corridor: no walk through w that this root is needed for is
         // within 2 lim (and none of the tree paths to such walks passes w: the bound
         // only grows along shortest paths, h being 1-Lipschitz).
@@ -881,6 +902,25 @@ public:
     return slot_[static_cast<std::size_t>(v)] >= 0;
   }
 
+  /** The next runs (with a pool) leave out every vertex v with rank[v] < own_rank and
+   *  radius[v] >= own_radius: the roots before this one whose searches reached at least
+   *  as far (rank nullptr: none left out). */
+  void
+  exclude(const int* rank, const double* radius, int own_rank, double own_radius, int context = -1)
+  {
+    ex_rank_ = rank;
+    ex_radius_ = radius;
+    ex_own_rank_ = own_rank;
+    ex_own_radius_ = own_radius;
+    ex_context_ = rank ? context : -1;
+  }
+  /** Whether the last run left out a vertex (else it is the run without exclude()). */
+  bool
+  blocked() const
+  {
+    return blocked_;
+  }
+
   void
   xorAnnotation(int local_edge, Word* bits) const
   {
@@ -923,6 +963,12 @@ private:
   double best_weight_ = kInf;
   int track_bits_ = 0;
   std::array<double, kTrackedBits> best_bit_{};
+  const int* ex_rank_ = nullptr;      // exclude(): per vertex, its place among the roots
+  const double* ex_radius_ = nullptr; // ... and the radius its search ran with (< 0: none)
+  int ex_own_rank_ = 0;
+  double ex_own_radius_ = 0.0;
+  int ex_context_ = -1; // given to the candidates
+  bool blocked_ = false;
 };
 
 /** Distances from a vertex set, up to a radius (kInf beyond it). */
@@ -1399,17 +1445,21 @@ public:
     , slot_(comp.vertices.size(), -1)
   {}
 
+  /** With \a rank (per vertex) set, the search avoids every vertex whose rank is
+   *  below \a own_rank (the roots searched before this one, see the sparse level). */
   std::size_t
-  run(int root, double radius, SparsePool& pool, std::size_t* candidates)
+  run(int root, double radius, SparsePool& pool, std::size_t* candidates,
+      const int* rank = nullptr, int own_rank = 0, int context = -1)
   {
-    return run(root, radius, &pool, candidates);
+    return run(root, radius, &pool, candidates, std::numeric_limits<std::size_t>::max(), rank, own_rank, context);
   }
 
   /** Without a pool: the tree and its classes only (classOf). Stops and returns
    *  SIZE_MAX when the class lists outgrow \a max_arena ids. */
   std::size_t
   run(int root, double radius, SparsePool* pool, std::size_t* candidates,
-      std::size_t max_arena = std::numeric_limits<std::size_t>::max())
+      std::size_t max_arena = std::numeric_limits<std::size_t>::max(),
+      const int* rank = nullptr, int own_rank = 0, int context = -1)
   {
     for (int v : touched_) {
       const std::size_t vs = static_cast<std::size_t>(v);
@@ -1420,6 +1470,7 @@ public:
     arena_.clear();
     off_.clear();
     heap_.clear();
+    blocked_ = false;
     dist_[static_cast<std::size_t>(root)] = 0.0;
     touched_.push_back(root);
     heap_.push(0.0, root);
@@ -1486,6 +1537,7 @@ public:
             cand.u = w;
             cand.v = v;
             cand.edge = e;
+            cand.context = context;
             pool->offer(key_.data(), key_.size(), cand);
             if (candidates)
               ++*candidates;
@@ -1495,6 +1547,10 @@ public:
         const double nd = dv + c_.arcs[static_cast<std::size_t>(i)].len;
         if (nd > radius || !(nd < dist_[ws]))
           continue;
+        if (rank && rank[ws] < own_rank) {
+          blocked_ = true;
+          continue;
+        }
         if (dist_[ws] == kInf)
           touched_.push_back(w);
         dist_[ws] = nd;
@@ -1504,6 +1560,13 @@ public:
       }
     }
     return settled;
+  }
+
+  /** Whether the last run left out a vertex (a root before this one). */
+  bool
+  blocked() const
+  {
+    return blocked_;
   }
 
   /** Class list of a settled vertex (nullptr, 0 when not settled). */
@@ -1524,6 +1587,7 @@ private:
   std::vector<int> arena_, tmp_, key_;
   std::vector<std::pair<int, int>> off_;
   RadixHeap heap_;
+  bool blocked_ = false;
 };
 
 /** Vertex labels f (sparse class lists, most empty) that thin the support of the
@@ -1827,6 +1891,8 @@ computeShortestBasis(const LoopComplex& c,
     bool sparse_done = false;
     double sparse_certified = 0; // the sparse levels certified every loop up to this
     std::vector<int> sparse_roots;   // the sparse level's roots (kept while no class is certified)
+    std::vector<int> root_rank;      // per vertex: its place in sparse_roots (INT_MAX if none)
+    std::vector<ExclusionContext> ex_contexts; // the root exclusions of the levels (Candidate::context)
     bool sparse_roots_valid = false;
     // At most three sparse levels (rho0, 2 rho0, 4 rho0), while the classes are wide:
     // past that, balls get large and the dense levels below (with far-cut bounds and
@@ -1944,13 +2010,38 @@ computeShortestBasis(const LoopComplex& c,
           continue;
         }
       }
+      // Root i's search leaves out roots 0 .. i-1. Exact: a cycle C of nonzero class
+      // has a root on it (it crosses the support); let x be its first. Every vertex
+      // of C is within |C| / 2 <= rho of x along C, which avoids the earlier roots,
+      // so x's tree (in the graph without them) settles all of C, and C is the Z2 sum
+      // of the candidates T(u) + uv + T(v) of its non-tree edges uv, each of weight at
+      // most |C| (d(x, u) and d(x, v) are at most the two arcs of C around uv). So
+      // the candidates up to any t <= 2 rho span every cycle up to t, as before.
+      // (The candidates keep the exclusion for tracing: their trees are those of the
+      // graph without the earlier roots.)
+      int sparse_context = -1;
+      if (options.root_exclusion) {
+        root_rank.assign(static_cast<std::size_t>(nc), std::numeric_limits<int>::max());
+        sparse_context = static_cast<int>(ex_contexts.size());
+        ex_contexts.emplace_back();
+        for (std::size_t i = 0; i < sroots.size(); ++i) {
+          root_rank[static_cast<std::size_t>(sroots[i])] = static_cast<int>(i);
+          ex_contexts.back().push_back({sroots[i], static_cast<int>(i), rho_s});
+        }
+      }
+      const int* rank_of = options.root_exclusion ? root_rank.data() : nullptr;
       std::vector<SparsePool> spools(static_cast<std::size_t>(nthreads));
       std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
+      std::vector<std::size_t> blocked_t(static_cast<std::size_t>(nthreads), 0);
       runSlices(static_cast<std::size_t>(nthreads), sroots.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
         SparseTreeSearch sts(comp);
-        for (std::size_t i = b; i < e; ++i)
-          settled_t[t] += sts.run(sroots[i], rho_s, spools[t], &cand_t[t]);
+        for (std::size_t i = b; i < e; ++i) {
+          settled_t[t] += sts.run(sroots[i], rho_s, spools[t], &cand_t[t], rank_of, static_cast<int>(i), sparse_context);
+          blocked_t[t] += sts.blocked();
+        }
       });
+      for (std::size_t bt : blocked_t)
+        out.stats.excluding_roots += bt;
       SparsePool spool = std::move(spools[0]);
       for (std::size_t t = 1; t < spools.size(); ++t)
         spools[t].forEach([&](const int* ids, std::size_t n, const Candidate& cd) { spool.offer(ids, n, cd); });
@@ -2159,6 +2250,11 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<std::pair<int, int>> support;
       std::vector<int> roots;
       std::vector<double> lower(static_cast<std::size_t>(nc), 0.0);
+      // Root exclusion on levels without corridors (see the blocks below): per vertex,
+      // its place among the level's roots and the radius its search ran with.
+      std::vector<int> ex_rank(static_cast<std::size_t>(nc), std::numeric_limits<int>::max());
+      std::vector<double> ex_radius(static_cast<std::size_t>(nc), -1.0);
+      std::vector<int> ex_set; // the vertices whose entries are set
       // Per-worker trees and bound arrays (worker 0 is this thread, with ts).
       std::vector<std::unique_ptr<TreeSearch>> helpers;
       std::vector<std::vector<double>> helper_lower;
@@ -2632,6 +2728,29 @@ computeShortestBasis(const LoopComplex& c,
         // not reach past 2 (1 + slack / 4) rho.
         bool slack_on = slack > 0;
         std::size_t pc_searched = 0, pc_useful = 0;
+        // Root exclusion (levels without corridors, so every search is a plain tree up
+        // to its radius): the search from root x leaves out the roots y before it (in
+        // root order) that were searched with a radius at least x's. Exact: of the
+        // roots whose search (without exclusion) would settle all of a needed cycle C
+        // (the arguments above give one), let x be the first. An earlier root y on C
+        // searched that far would be one too, so none is left out of x's search, whose
+        // tree then settles all of C (every vertex within |C| / 2 along C) and spans C
+        // by candidates no heavier than C. A search that left a vertex out gives no
+        // lower bounds (its lightest candidate is not the shortest walk through x).
+        const bool exclusion = options.root_exclusion && !corridors;
+        for (int v : ex_set) {
+          ex_rank[static_cast<std::size_t>(v)] = std::numeric_limits<int>::max();
+          ex_radius[static_cast<std::size_t>(v)] = -1.0;
+        }
+        ex_set.clear();
+        int level_context = -1;
+        if (exclusion) {
+          ex_set = roots;
+          for (std::size_t i = 0; i < roots.size(); ++i)
+            ex_rank[static_cast<std::size_t>(roots[i])] = static_cast<int>(i);
+          level_context = static_cast<int>(ex_contexts.size());
+          ex_contexts.emplace_back();
+        }
         for (std::size_t b0 = 0, b1 = 0; b0 < roots.size(); b0 = b1) {
           b1 = std::min(roots.size(), b0 + root_block);
           block.clear();
@@ -2695,10 +2814,14 @@ computeShortestBasis(const LoopComplex& c,
           }
           const double block_radius = radius;
           const double search_radius = radius * (1 + (slack_on ? slack : 0.0));
+          if (exclusion)
+            for (std::size_t i = 0; i < block.size(); ++i)
+              ex_radius[static_cast<std::size_t>(block[i])] = std::min(block_cap[i], search_radius);
           std::vector<CandidatePool> lpools(static_cast<std::size_t>(nthreads), CandidatePool(Wq));
           raised.resize(static_cast<std::size_t>(nthreads));
           cls_raised.resize(static_cast<std::size_t>(nthreads));
           std::vector<std::size_t> useful_t(static_cast<std::size_t>(nthreads), 0);
+          std::vector<std::size_t> blocked_t(static_cast<std::size_t>(nthreads), 0);
           pots.resize(static_cast<std::size_t>(nthreads));
           std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
           // Roots to the workers as they become free (their trees differ in size by
@@ -2731,7 +2854,12 @@ computeShortestBasis(const LoopComplex& c,
             }
             const bool use_pot = !pot.groups.empty() && !empty_group;
             const double root_cap = block_cap[i];
+            if (exclusion)
+              tt.exclude(ex_rank.data(), ex_radius.data(), ex_rank[static_cast<std::size_t>(r)],
+                         ex_radius[static_cast<std::size_t>(r)], level_context);
             settled_t[t] += tt.run(r, root_cap, &lpools[t], &search_radius, &cand_t[t], use_pot ? &pot : nullptr);
+            tt.exclude(nullptr, nullptr, 0, 0.0);
+            blocked_t[t] += tt.blocked();
             if (per_class) {
               // Per class j of r: s_j = the shortest walk through r with bit j, or
               // "> 2 search_radius" when there is none that short. A walk through q
@@ -2765,7 +2893,7 @@ computeShortestBasis(const LoopComplex& c,
             }
             // With a corridor, the lightest candidate is the shortest walk through r
             // only when r stands for every class.
-            const double sr = use_pot && !all_classes ? kInf : tt.bestWeight();
+            const double sr = (use_pot && !all_classes) || tt.blocked() ? kInf : tt.bestWeight();
             if (sr <= 2 * std::min(search_radius, root_cap))
               for (int q : tt.settledOrder()) {
                 const double lb = sr - 2 * tt.dist(q);
@@ -2779,6 +2907,7 @@ computeShortestBasis(const LoopComplex& c,
             lpools[t].forEach([&](const Word* key, const Candidate& cd) { pool.offer(key, cd); });
             out.stats.settled_vertices += settled_t[t];
             out.stats.candidates += cand_t[t];
+            out.stats.excluding_roots += blocked_t[t];
           }
           for (std::size_t t = 0; t < raised.size(); ++t) {
             const std::vector<double>& low = t == 0 ? lower_next : helper_lower[t - 1];
@@ -2802,6 +2931,11 @@ computeShortestBasis(const LoopComplex& c,
           L = basis.back().first.weight;
           radius = std::min(rho, L / 2);
         }
+        if (level_context >= 0)
+          for (int v : ex_set)
+            if (ex_radius[static_cast<std::size_t>(v)] >= 0)
+              ex_contexts[static_cast<std::size_t>(level_context)].push_back(
+                  {v, ex_rank[static_cast<std::size_t>(v)], ex_radius[static_cast<std::size_t>(v)]});
         ++out.stats.levels;
         basis = greedyBasis(pool, Wq, gq);
         L = basis.back().first.weight;
@@ -2870,21 +3004,51 @@ computeShortestBasis(const LoopComplex& c,
     std::vector<std::size_t> by_root(basis.size());
     std::vector<int> ends;
     std::iota(by_root.begin(), by_root.end(), std::size_t(0));
+    // A candidate found with a root exclusion is traced in the same graph (without
+    // the roots its search left out), whose tree it closes: the loops go by context,
+    // then by root.
     std::stable_sort(by_root.begin(), by_root.end(), [&](std::size_t a, std::size_t b) {
-      return basis[a].first.root < basis[b].first.root;
+      const Candidate& ca = basis[a].first;
+      const Candidate& cb = basis[b].first;
+      return ca.context != cb.context ? ca.context < cb.context : ca.root < cb.root;
     });
+    std::vector<int> tr_rank(ex_contexts.empty() ? 0 : static_cast<std::size_t>(nc), std::numeric_limits<int>::max());
+    std::vector<double> tr_radius(ex_contexts.empty() ? 0 : static_cast<std::size_t>(nc), -1.0);
+    int tr_context = -1; // the context tr_rank and tr_radius hold
+    auto setContext = [&](int context) {
+      if (context == tr_context)
+        return;
+      for (int pass = 0; pass < 2; ++pass) {
+        const int ctx = pass == 0 ? tr_context : context;
+        if (ctx < 0)
+          continue;
+        for (const ExclusionEntry& en : ex_contexts[static_cast<std::size_t>(ctx)]) {
+          tr_rank[static_cast<std::size_t>(en.vertex)] = pass == 0 ? std::numeric_limits<int>::max() : en.rank;
+          tr_radius[static_cast<std::size_t>(en.vertex)] = pass == 0 ? -1.0 : en.radius;
+        }
+      }
+      tr_context = context;
+    };
     for (std::size_t i = 0; i < by_root.size();) {
       std::size_t j = i;
       double reach = 0;
       ends.clear();
-      while (j < by_root.size() && basis[by_root[j]].first.root == basis[by_root[i]].first.root) {
+      const int root_i = basis[by_root[i]].first.root;
+      const int context_i = basis[by_root[i]].first.context;
+      setContext(context_i);
+      if (context_i >= 0)
+        ts.exclude(tr_rank.data(), tr_radius.data(), tr_rank[static_cast<std::size_t>(root_i)],
+                   tr_radius[static_cast<std::size_t>(root_i)]);
+      while (j < by_root.size() && basis[by_root[j]].first.root == root_i &&
+             basis[by_root[j]].first.context == context_i) {
         const Candidate& cd = basis[by_root[j++]].first;
         reach = std::max(reach, cd.weight);
         ends.push_back(cd.u);
         ends.push_back(cd.v);
       }
       // (Only until the loops' ends are settled: most trees stop well inside that reach.)
-      trace_settled += ts.runUntil(basis[by_root[i]].first.root, reach / 2 + longest_edge, ends);
+      trace_settled += ts.runUntil(root_i, reach / 2 + longest_edge, ends);
+      ts.exclude(nullptr, nullptr, 0, 0.0);
       for (; i < j; ++i) {
         ShortLoop loop = traceCandidate(c, comp, ts, basis[by_root[i]].first);
         loop.component = k;

@@ -586,6 +586,8 @@ struct CaseInfo
   std::size_t edges = 0;
   bool approx_longer = false; // approximate mode found a strictly longer basis
   std::size_t capped_roots = 0; // roots whose trees the class caps shortened
+  std::size_t excluding_roots = 0; // searches that left out an earlier root
+  std::size_t sparse_excluding_roots = 0; // the same in the rerun through the sparse level
 };
 
 /** Checks of the pairs that need no threshold sweep. */
@@ -657,8 +659,10 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
   ShortestBasisResult res;
   ShortestBasisOptions opt;
   computeShortestBasis(k, opt, res);
-  if (info)
+  if (info) {
     info->capped_roots = res.stats.capped_roots;
+    info->excluding_roots = res.stats.excluding_roots;
+  }
   if (!res.exact)
     errors.push_back("exact mode reports exact == false");
   if (res.rank != g)
@@ -878,8 +882,13 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     // Half of the time with the roots' class caps off (on in the main run above).
     if (uniformInt(*rng, 0, 1) == 1)
       o2.class_caps = false;
+    // Half of the time without the root exclusion (on in the main run above).
+    if (uniformInt(*rng, 0, 1) == 1)
+      o2.root_exclusion = false;
     ShortestBasisResult r2;
     computeShortestBasis(k, o2, r2);
+    if (info && o2.dense_words_max == 0)
+      info->sparse_excluding_roots = r2.stats.excluding_roots;
     std::vector<double> l2;
     for (const auto& l : r2.loops)
       l2.push_back(l.length);
@@ -894,6 +903,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
                        (o2.dense_words_max == 0 ? " (cocycle passes " + std::to_string(o2.cocycle_passes) + ")" : std::string()) +
                        (o2.parallel_min_vertices == 0 ? " (" + std::to_string(o2.threads) + " workers)" : std::string()) +
                        (o2.class_caps ? "" : " (no class caps)") +
+                       (o2.root_exclusion ? "" : " (no root exclusion)") +
                        ": expected lengths " + fmtList(ref.weights) + ", got " + fmtList(l2));
     if (!independentModBoundaries(k, r2.loops))
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +
@@ -1263,8 +1273,8 @@ TEST(BruteForce, RandomComplexesAgainstReference)
   int g0 = 0, g1 = 0, g2_5 = 0, g_big = 0, g_ge3 = 0;
   int disconnected = 0, disconnected_loops = 0, multi_component_loops = 0;
   int max_g = 0, num_cases = 0, failures = 0, approx_longer = 0;
-  std::size_t capped_roots = 0;
-  int capped_cases = 0;
+  std::size_t capped_roots = 0, excluding_roots = 0, sparse_excluding_roots = 0;
+  int capped_cases = 0, excluding_cases = 0, sparse_excluding_cases = 0;
   std::map<int, int> dims;
   std::map<std::string, int> kinds;
   std::map<std::string, std::array<int, 4>> kind_g; // g = 0, 1, 2..5, > 5
@@ -1321,6 +1331,10 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     approx_longer += info.approx_longer;
     capped_roots += info.capped_roots;
     capped_cases += info.capped_roots > 0;
+    excluding_roots += info.excluding_roots;
+    excluding_cases += info.excluding_roots > 0;
+    sparse_excluding_roots += info.sparse_excluding_roots;
+    sparse_excluding_cases += info.sparse_excluding_roots > 0;
     if (info.components_with_loops > 1)
       ++multi_component_loops;
     if (!errors.empty()) {
@@ -1346,6 +1360,9 @@ TEST(BruteForce, RandomComplexesAgainstReference)
          << ", loops in >= 2 components: " << multi_component_loops << "); max edges "
          << max_edges << "; approximate mode strictly longer: " << approx_longer
          << "; class caps: " << capped_roots << " roots in " << capped_cases << " complexes"
+         << "; root exclusion: " << excluding_roots << " searches in " << excluding_cases
+         << " complexes (sparse first level: " << sparse_excluding_roots << " in "
+         << sparse_excluding_cases << ")"
          << "; dimensions:";
   for (const auto& [dim, c] : dims)
     report << " " << dim << ":" << c;
@@ -1369,6 +1386,8 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     EXPECT_GE(g0, 20);
     EXPECT_GE(g1, 20);
     EXPECT_GE(capped_cases, 20); // the caps' path is reached, and checked above
+    EXPECT_GE(excluding_cases, 20); // so is the root exclusion's, on both kinds of level
+    EXPECT_GE(sparse_excluding_cases, 20);
   }
   EXPECT_EQ(failures, 0);
 }

@@ -324,8 +324,9 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
   // 2500 points at 4.5 x: about a hundred sampling-gap classes, so the first dense level
   // has more classes than the far cuts take but several trees (thinnest supports).
   // The class caps shorten trees on the many-class levels (4 and 4.5 x); without them
-  // the same lengths.
-  std::size_t capped = 0;
+  // the same lengths. So does the root exclusion (the searches leave out earlier roots),
+  // and without it the same lengths too.
+  std::size_t capped = 0, excluding = 0;
   for (const Case cs : {Case{2000, 8.0}, Case{2000, 4.0}, Case{3000, 6.0}, Case{2500, 4.5}}) {
     LoopComplex k;
     ASSERT_TRUE(complexAt(toCloud(test::sampleTorus(1.0, 0.35, cs.points, 11)), cs.factor, k));
@@ -335,6 +336,7 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
     const auto stats = expectPlainBasisForEveryWorkerCount(k, ref, where);
     ASSERT_FALSE(stats.empty());
     capped += stats[0].capped_roots;
+    excluding += stats[0].excluding_roots;
     ShortestBasisOptions o;
     o.class_caps = false;
     ShortestBasisResult r;
@@ -343,8 +345,17 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
     ASSERT_EQ(r.loops.size(), ref.loops.size()) << where << ", no class caps";
     for (std::size_t i = 0; i < r.loops.size(); ++i)
       EXPECT_NEAR(r.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << where << ", no class caps, loop " << i;
+    ShortestBasisOptions oe;
+    oe.root_exclusion = false;
+    ShortestBasisResult re;
+    computeShortestBasis(k, oe, re);
+    EXPECT_EQ(re.stats.excluding_roots, 0u) << where;
+    ASSERT_EQ(re.loops.size(), ref.loops.size()) << where << ", no root exclusion";
+    for (std::size_t i = 0; i < re.loops.size(); ++i)
+      EXPECT_NEAR(re.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << where << ", no root exclusion, loop " << i;
   }
   EXPECT_GT(capped, 0u);
+  EXPECT_GT(excluding, 0u);
 }
 
 // The first sparse level's probe (every 16th root at the first radius): where it shows

@@ -121,6 +121,12 @@ struct ShortestBasisOptions
    *  (when below the radius). Does not change the result, only the time (false: the
    *  full radius). */
   bool class_caps = true;
+  /** \brief The search from each root leaves out the roots before it (in their fixed
+   *  order) that were searched at least as far: a cycle is found from the first root
+   *  on it whose search reaches it. On the sparse levels and on dense levels with more
+   *  than 8 classes (or one tree). Does not change the result, only the time (false:
+   *  every root searches the whole complex). */
+  bool root_exclusion = true;
 };
 
 /** \brief Work counters of a computeShortestBasis() run (for benchmarks). */
@@ -143,6 +149,9 @@ struct ShortestBasisStats
   /** \brief Roots whose trees stopped short of their level's radius by the class caps
    *  (see ShortestBasisOptions::class_caps). */
   std::size_t capped_roots = 0;
+  /** \brief Root searches that left out an earlier root (a vertex they would otherwise
+   *  have reached; see ShortestBasisOptions::root_exclusion). */
+  std::size_t excluding_roots = 0;
   /** \brief First sparse levels probed (see ShortestBasisOptions::sparse_probe_min_roots),
    *  and of those skipped. */
   std::size_t sparse_probes = 0;
