@@ -337,22 +337,19 @@ TEST(Shapes, ExactSearchMatchesPlainAndIsIndependentOfWorkers)
     ASSERT_FALSE(stats.empty());
     capped += stats[0].capped_roots;
     excluding += stats[0].excluding_roots;
-    ShortestBasisOptions o;
-    o.class_caps = false;
-    ShortestBasisResult r;
-    computeShortestBasis(k, o, r);
-    EXPECT_EQ(r.stats.capped_roots, 0u) << where;
-    ASSERT_EQ(r.loops.size(), ref.loops.size()) << where << ", no class caps";
-    for (std::size_t i = 0; i < r.loops.size(); ++i)
-      EXPECT_NEAR(r.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << where << ", no class caps, loop " << i;
-    ShortestBasisOptions oe;
-    oe.root_exclusion = false;
-    ShortestBasisResult re;
-    computeShortestBasis(k, oe, re);
-    EXPECT_EQ(re.stats.excluding_roots, 0u) << where;
-    ASSERT_EQ(re.loops.size(), ref.loops.size()) << where << ", no root exclusion";
-    for (std::size_t i = 0; i < re.loops.size(); ++i)
-      EXPECT_NEAR(re.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << where << ", no root exclusion, loop " << i;
+    // Each pruning switched off alone: the plain method's lengths, and its counter 0.
+    for (const bool caps_off : {true, false}) {
+      ShortestBasisOptions o;
+      o.class_caps = !caps_off;
+      o.root_exclusion = caps_off;
+      const std::string run = where + (caps_off ? ", no class caps" : ", no root exclusion");
+      ShortestBasisResult r;
+      computeShortestBasis(k, o, r);
+      EXPECT_EQ(caps_off ? r.stats.capped_roots : r.stats.excluding_roots, 0u) << run;
+      ASSERT_EQ(r.loops.size(), ref.loops.size()) << run;
+      for (std::size_t i = 0; i < r.loops.size(); ++i)
+        EXPECT_NEAR(r.loops[i].length, ref.loops[i].length, 1e-9 * ref.loops[i].length) << run << ", loop " << i;
+    }
   }
   EXPECT_GT(capped, 0u);
   EXPECT_GT(excluding, 0u);
