@@ -741,10 +741,8 @@ public:
           const double nd = dv0 + c_.arcs[static_cast<std::size_t>(i)].len;
           if (nd > lim || !(nd < dist_[ws]) || (cap && !(nd < cap[ws])))
             continue;
-          if (ex_rank_ && ex_rank_[ws] < ex_own_rank_ && ex_radius_[ws] >= ex_own_radius_) {
-            blocked_ = true;
+          if (leftOut(ws))
             continue;
-          }
           if (dist_[ws] == kInf)
             touched_.push_back(w);
           dist_[ws] = nd;
@@ -803,10 +801,8 @@ public:
         const double nd = dv + c_.arcs[static_cast<std::size_t>(i)].len;
         if (nd > lim || !(nd < dist_[ws]))
           continue; // never settled in this run, or not shorter
-        if (ex_rank_ && ex_rank_[ws] < ex_own_rank_ && ex_radius_[ws] >= ex_own_radius_) {
-          blocked_ = true;
+        if (leftOut(ws))
           continue;
-        }
         // Outside the corridor: no walk through w that this root is needed for is
         // within 2 lim (and none of the tree paths to such walks passes w: the bound
         // only grows along shortest paths, h being 1-Lipschitz).
@@ -934,6 +930,16 @@ public:
   }
 
 private:
+  /** Whether exclude() leaves vertex \a ws out of this run (and if so, marks the run). */
+  bool
+  leftOut(std::size_t ws)
+  {
+    if (!ex_rank_ || ex_rank_[ws] >= ex_own_rank_ || ex_radius_[ws] < ex_own_radius_)
+      return false;
+    blocked_ = true;
+    return true;
+  }
+
   void
   reset()
   {
