@@ -713,7 +713,7 @@ public:
     dist_[static_cast<std::size_t>(root)] = 0.0;
     touched_.push_back(root);
     heap_.push(0.0, root);
-    std::vector<Word> key(W);
+    key_.assign(W, Word(0));
     std::size_t settled = 0;
     while (!heap_.empty()) {
       const auto top = heap_.pop();
@@ -773,11 +773,11 @@ public:
             const Word* pw = &classes_[static_cast<std::size_t>(slot_[ws]) * W];
             bool nonzero = false;
             for (std::size_t x = 0; x < W; ++x) {
-              key[x] = pv[x] ^ pw[x];
+              key_[x] = pv[x] ^ pw[x];
             }
-            xorAnnotation(e, key.data());
+            xorAnnotation(e, key_.data());
             for (std::size_t x = 0; x < W; ++x)
-              nonzero |= key[x] != 0;
+              nonzero |= key_[x] != 0;
             if (nonzero) {
               Candidate cand;
               cand.weight = dv + c_.arcs[static_cast<std::size_t>(i)].len + dist_[ws];
@@ -786,9 +786,9 @@ public:
               cand.v = v;
               cand.edge = e;
               cand.context = ex_context_;
-              pool->offer(key.data(), cand);
+              pool->offer(key_.data(), cand);
               best_weight_ = std::min(best_weight_, cand.weight);
-              for (Word bits = track_bits_ > 0 ? key[0] : Word(0); bits; bits &= bits - 1) {
+              for (Word bits = track_bits_ > 0 ? key_[0] : Word(0); bits; bits &= bits - 1) {
                 const std::size_t j = static_cast<std::size_t>(__builtin_ctzll(bits));
                 best_bit_[j] = std::min(best_bit_[j], cand.weight);
               }
@@ -963,6 +963,7 @@ private:
   std::vector<int> touched_;
   std::vector<int> order_;
   std::vector<Word> classes_;
+  std::vector<Word> key_; // run(): the class of the current non-tree edge
   RadixHeap heap_;
   std::vector<char> stop_mark_; // runUntil's targets
   std::size_t stop_left_ = 0;   // targets not settled yet (0: no stop)
@@ -1072,18 +1073,18 @@ vertexCover(const std::vector<std::pair<int, int>>& edges,
   std::vector<int> cover;
   if (edges.empty())
     return cover;
-  // Incidence lists of the support graph.
+  // Incidence lists of the support graph (its vertices numbered in order of appearance;
+  // the cover does not depend on that order: the heap orders by (degree, -vertex)).
   std::vector<int> verts;
-  for (const auto& e : edges) {
-    verts.push_back(e.first);
-    verts.push_back(e.second);
-  }
-  std::sort(verts.begin(), verts.end());
-  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  std::vector<int> pos(deg.size(), -1);
+  for (const auto& e : edges)
+    for (int v : {e.first, e.second})
+      if (pos[static_cast<std::size_t>(v)] < 0) {
+        pos[static_cast<std::size_t>(v)] = static_cast<int>(verts.size());
+        verts.push_back(v);
+      }
   std::vector<int> off(verts.size() + 1, 0);
-  auto idx = [&](int v) {
-    return static_cast<std::size_t>(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin());
-  };
+  auto idx = [&](int v) { return static_cast<std::size_t>(pos[static_cast<std::size_t>(v)]); };
   for (const auto& e : edges) {
     ++off[idx(e.first) + 1];
     ++off[idx(e.second) + 1];
@@ -1175,21 +1176,27 @@ expansionCaps(const std::vector<std::pair<Candidate, std::vector<Word>>>& basis,
     std::memcpy(&M[i * W2], basis[i].second.data(), words * sizeof(Word));
     M[i * W2 + words + (i >> 6)] |= Word(1) << (i & 63);
   }
+  Word* const m = M.data();
   for (std::size_t c = 0; c < n; ++c) {
     const std::size_t cw = c >> 6;
     const Word cb = Word(1) << (c & 63);
     std::size_t p = c;
-    while (p < n && !(M[p * W2 + cw] & cb))
+    while (p < n && !(m[p * W2 + cw] & cb))
       ++p;
     if (p == n)
       return {};
+    Word* const pc = m + c * W2;
     if (p != c)
-      std::swap_ranges(M.begin() + static_cast<std::ptrdiff_t>(p * W2), M.begin() + static_cast<std::ptrdiff_t>((p + 1) * W2),
-                       M.begin() + static_cast<std::ptrdiff_t>(c * W2));
-    for (std::size_t r = 0; r < n; ++r)
-      if (r != c && (M[r * W2 + cw] & cb))
+      std::swap_ranges(m + p * W2, m + (p + 1) * W2, pc);
+    // Clear bit c in every other row; the pivot row has no bit left of column c (those
+    // columns are cleared outside their own pivot rows), so the sums start at word cw.
+    Word* row = m + cw;
+    for (std::size_t r = 0; r < n; ++r, row += W2)
+      if ((*row & cb) && r != c) {
+        Word* const rr = row - cw;
         for (std::size_t w = cw; w < W2; ++w)
-          M[r * W2 + w] ^= M[c * W2 + w];
+          rr[w] ^= pc[w];
+      }
   }
   // Row c is now [e_c | the loops whose keys sum to e_c]; the last of them is the heaviest.
   std::vector<double> cap(n, 0.0);
@@ -2294,7 +2301,7 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<std::vector<SupportEdge>> tree_support; // per tree: (x, y, a'_t(x y)) != 0
       std::vector<std::vector<Word>> tree_bits;
       std::vector<int> pick;                           // per class: its thinnest tree
-      std::vector<std::vector<Word>> support_mask;     // per support edge: its classes
+      std::vector<Word> support_mask;                  // per support edge k: its classes (words k Wq ..)
       std::vector<int> root_order;      // the roots when root_classes was filled
       std::vector<Word> root_classes;   // per root (row root_class_row[r]): its classes
       std::vector<int> root_class_row(static_cast<std::size_t>(nc), -1);
@@ -2451,8 +2458,8 @@ computeShortestBasis(const LoopComplex& c,
             for (std::size_t k = 0; k < part.support.size(); ++k) {
               const auto& e = part.support[k];
               if (caps_here)
-                support_mask.emplace_back(part.support_bits.begin() + static_cast<std::ptrdiff_t>(k * Wq),
-                                        part.support_bits.begin() + static_cast<std::ptrdiff_t>((k + 1) * Wq));
+                support_mask.insert(support_mask.end(), part.support_bits.begin() + static_cast<std::ptrdiff_t>(k * Wq),
+                                    part.support_bits.begin() + static_cast<std::ptrdiff_t>((k + 1) * Wq));
               support.push_back(e);
               ++sdeg[static_cast<std::size_t>(e.first)];
               ++sdeg[static_cast<std::size_t>(e.second)];
@@ -2482,30 +2489,38 @@ computeShortestBasis(const LoopComplex& c,
             take[static_cast<std::size_t>(pick[static_cast<std::size_t>(j)])][static_cast<std::size_t>(j) >> 6] |=
                 Word(1) << (j & 63);
           }
-          std::vector<std::pair<std::pair<int, int>, std::vector<Word>>> chosen_edges;
+          // The chosen classes of each tree's support edges (x, y, their words in
+          // chosen_bits), merged per edge in (x, y) order; flat, no allocation per edge.
+          std::vector<SupportEdge> chosen_edges;
+          std::vector<Word> chosen_bits;
           for (int t = 0; t < K && K > 1; ++t)
             for (const SupportEdge& se : tree_support[static_cast<std::size_t>(t)]) {
-              std::vector<Word> m(Wq);
+              const std::size_t at = chosen_bits.size();
               bool any = false;
               for (std::size_t w = 0; w < Wq; ++w) {
-                m[w] = tree_bits[static_cast<std::size_t>(t)][se.bits + w] & take[static_cast<std::size_t>(t)][w];
-                any |= m[w] != 0;
+                const Word m = tree_bits[static_cast<std::size_t>(t)][se.bits + w] & take[static_cast<std::size_t>(t)][w];
+                chosen_bits.push_back(m);
+                any |= m != 0;
               }
               if (any)
-                chosen_edges.push_back({{se.x, se.y}, std::move(m)});
+                chosen_edges.push_back({se.x, se.y, at});
+              else
+                chosen_bits.resize(at);
             }
-          std::sort(chosen_edges.begin(), chosen_edges.end(),
-                    [](const auto& p, const auto& q) { return p.first < q.first; });
-          for (auto& ce : chosen_edges) {
-            if (!support.empty() && support.back() == ce.first) {
-              for (std::size_t w = 0; w < Wq; ++w)
-                support_mask.back()[w] |= ce.second[w];
-              continue;
+          std::sort(chosen_edges.begin(), chosen_edges.end(), [](const SupportEdge& p, const SupportEdge& q) {
+            return p.x < q.x || (p.x == q.x && p.y < q.y);
+          });
+          for (const SupportEdge& ce : chosen_edges) {
+            const std::pair<int, int> e(ce.x, ce.y);
+            if (support.empty() || support.back() != e) {
+              support.push_back(e);
+              support_mask.resize(support_mask.size() + Wq, Word(0));
+              ++sdeg[static_cast<std::size_t>(e.first)];
+              ++sdeg[static_cast<std::size_t>(e.second)];
             }
-            support.push_back(ce.first);
-            support_mask.push_back(std::move(ce.second));
-            ++sdeg[static_cast<std::size_t>(ce.first.first)];
-            ++sdeg[static_cast<std::size_t>(ce.first.second)];
+            Word* row = &support_mask[support_mask.size() - Wq];
+            for (std::size_t w = 0; w < Wq; ++w)
+              row[w] |= chosen_bits[ce.bits + w];
           }
           // One end per support edge: a greedy vertex cover (repeatedly the vertex that
           // covers most uncovered support edges). Both ends of an edge lie on every cycle
@@ -2527,7 +2542,7 @@ computeShortestBasis(const LoopComplex& c,
               const int ri = root_class_row[static_cast<std::size_t>(end)];
               if (ri >= 0)
                 for (std::size_t w = 0; w < Wq; ++w)
-                  root_classes[static_cast<std::size_t>(ri) * Wq + w] |= support_mask[k][w];
+                  root_classes[static_cast<std::size_t>(ri) * Wq + w] |= support_mask[k * Wq + w];
             }
           if (debug)
             std::fprintf(stderr, "    supports: search so far %.1f ms\n", msSince(t1));
@@ -2616,7 +2631,7 @@ computeShortestBasis(const LoopComplex& c,
             for (int end : {support[k].first, support[k].second})
               if (chosen[static_cast<std::size_t>(end)])
                 for (std::size_t w = 0; w < Wq; ++w)
-                  J[static_cast<std::size_t>(end) * Wq + w] |= support_mask[k][w];
+                  J[static_cast<std::size_t>(end) * Wq + w] |= support_mask[k * Wq + w];
           // Roots per class.
           std::vector<std::vector<int>> roots_of(static_cast<std::size_t>(gq));
           for (int r : roots) {
