@@ -2429,21 +2429,30 @@ computeShortestBasis(const LoopComplex& c,
                 ts.xorAnnotation(comp.arcs[static_cast<std::size_t>(i)].edge, ae.data());
                 for (int t = 0; t < K; ++t) {
                   const Word* Pt = P[static_cast<std::size_t>(t)].data();
-                  for (std::size_t w2 = 0; w2 < Wq; ++w2)
-                    vv[w2] = Pt[static_cast<std::size_t>(x) * Wq + w2] ^ Pt[static_cast<std::size_t>(y) * Wq + w2] ^ ae[w2];
-                  bool nonzero = false;
-                  for (std::size_t w2 = 0; w2 < Wq; ++w2)
-                    for (Word bits = vv[w2]; bits; bits &= bits - 1) {
-                      nonzero = true;
-                      ++part.count[static_cast<std::size_t>(t * gq) + w2 * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
+                  Word any = 0;
+                  if (Wq == 1) {
+                    // (Most levels after the first projection: one word, and most edges
+                    // outside every support, so the test comes first.)
+                    vv[0] = Pt[static_cast<std::size_t>(x)] ^ Pt[static_cast<std::size_t>(y)] ^ ae[0];
+                    any = vv[0];
+                  }
+                  else
+                    for (std::size_t w2 = 0; w2 < Wq; ++w2) {
+                      vv[w2] = Pt[static_cast<std::size_t>(x) * Wq + w2] ^ Pt[static_cast<std::size_t>(y) * Wq + w2] ^ ae[w2];
+                      any |= vv[w2];
                     }
-                  if (nonzero && K == 1) {
+                  if (!any)
+                    continue;
+                  for (std::size_t w2 = 0; w2 < Wq; ++w2)
+                    for (Word bits = vv[w2]; bits; bits &= bits - 1)
+                      ++part.count[static_cast<std::size_t>(t * gq) + w2 * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
+                  if (K == 1) {
                     // One tree: its representatives are the cocycles; no masks needed.
                     part.support.emplace_back(x, y);
                     if (caps_here)
                       part.support_bits.insert(part.support_bits.end(), vv.begin(), vv.end());
                   }
-                  else if (nonzero) {
+                  else {
                     auto& tb = part.tree_bits[static_cast<std::size_t>(t)];
                     part.tree_support[static_cast<std::size_t>(t)].push_back({x, y, tb.size()});
                     tb.insert(tb.end(), vv.begin(), vv.end());
