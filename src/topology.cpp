@@ -771,14 +771,20 @@ public:
           // Both ends settled: a non-tree edge closes a candidate cycle.
           if (pool && e != parent_edge_[vs]) {
             const Word* pw = &classes_[static_cast<std::size_t>(slot_[ws]) * W];
-            bool nonzero = false;
-            for (std::size_t x = 0; x < W; ++x) {
-              key_[x] = pv[x] ^ pw[x];
+            Word any = 0;
+            if (W == 1) {
+              key_[0] = pv[0] ^ pw[0];
+              xorAnnotation(e, key_.data());
+              any = key_[0];
             }
-            xorAnnotation(e, key_.data());
-            for (std::size_t x = 0; x < W; ++x)
-              nonzero |= key_[x] != 0;
-            if (nonzero) {
+            else {
+              for (std::size_t x = 0; x < W; ++x)
+                key_[x] = pv[x] ^ pw[x];
+              xorAnnotation(e, key_.data());
+              for (std::size_t x = 0; x < W; ++x)
+                any |= key_[x];
+            }
+            if (any) {
               Candidate cand;
               cand.weight = dv + c_.arcs[static_cast<std::size_t>(i)].len + dist_[ws];
               cand.root = root;
