@@ -243,6 +243,7 @@ buildComplex(const double* xyz,
     return true;
   }
 
+  Clock::time_point t2;
   {
     Delaunay dt;
     std::vector<std::pair<Delaunay::Point, int>> pts;
@@ -253,7 +254,7 @@ buildComplex(const double* xyz,
                        static_cast<int>(v));
     const auto t1 = Clock::now();
     dt.insert(pts.begin(), pts.end());
-    const auto t2 = Clock::now();
+    t2 = Clock::now();
     if (stats) {
       stats->preprocess_ms = ms(t0, t1);
       stats->triangulation_ms = ms(t1, t2);
@@ -341,13 +342,14 @@ buildComplex(const double* xyz,
       }
     }
     out.edges.shrink_to_fit();
-    finalizeEdges(out);
 
     if (dt.dimension() >= 2) {
       // A facet is a K_d triangle when its three edges are shorter than d (every facet
       // edge is a Delaunay edge, and K_d holds exactly those shorter than d, measured by
       // the same distance). Counted first, so that the triangle array is allocated once
-      // at its exact size; the edge lookups are made for K_d's triangles only.
+      // at its exact size. Kept as vertex triples while the triangulation holds its
+      // memory; the edge ids are looked up once it is gone (below), so that the
+      // adjacency (CSR) is built after it and the stage's peak holds only one of them.
       auto facet_vertices = [&](const auto& f, int* vtx) {
         int k = 0;
         for (int j = 0; j < 4 && k < 3; ++j)
@@ -371,16 +373,9 @@ buildComplex(const double* xyz,
       for (auto it = dt.finite_facets_begin(); it != dt.finite_facets_end(); ++it) {
         int vtx[3];
         facet_vertices(*it, vtx);
-        if (!short_facet(vtx))
-          continue;
-        const int e0 = out.findEdge(vtx[0], vtx[1]);
-        const int e1 = out.findEdge(vtx[1], vtx[2]);
-        const int e2 = out.findEdge(vtx[0], vtx[2]);
-        if (e0 < 0 || e1 < 0 || e2 < 0)
-          continue; // cannot happen (the edges were taken with the same test)
-        out.triangles.push_back({e0, e1, e2});
+        if (short_facet(vtx))
+          out.triangles.push_back({vtx[0], vtx[1], vtx[2]});
       }
-      sortTriangles(out);
     }
     if (dt.dimension() == 3 && keep_tetrahedra) {
       out.tetrahedra.reserve(out.num_tetrahedra);
@@ -398,11 +393,27 @@ buildComplex(const double* xyz,
         std::sort(t.begin(), t.end());
         out.tetrahedra.push_back(t);
       }
-      std::sort(out.tetrahedra.begin(), out.tetrahedra.end());
     }
-    if (stats)
-      stats->extraction_ms = ms(t2, Clock::now());
+  } // the triangulation's memory is released here
+
+  finalizeEdges(out);
+  // Triangles: vertex triples -> edge ids, in place.
+  std::size_t kept_triangles = 0;
+  for (std::size_t i = 0; i < out.triangles.size(); ++i) {
+    const auto vtx = out.triangles[i];
+    const int e0 = out.findEdge(vtx[0], vtx[1]);
+    const int e1 = out.findEdge(vtx[1], vtx[2]);
+    const int e2 = out.findEdge(vtx[0], vtx[2]);
+    if (e0 < 0 || e1 < 0 || e2 < 0)
+      continue; // cannot happen (the edges were taken with the same test)
+    out.triangles[kept_triangles++] = {e0, e1, e2};
   }
+  out.triangles.resize(kept_triangles);
+  if (!out.triangles.empty())
+    sortTriangles(out);
+  std::sort(out.tetrahedra.begin(), out.tetrahedra.end());
+  if (stats)
+    stats->extraction_ms = ms(t2, Clock::now());
   return true;
 }
 
