@@ -4,10 +4,13 @@
  */
 #pragma once
 
+#include <pcl_loops/pcl_loops_exports.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <exception>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace pcl_loops {
@@ -21,8 +24,16 @@ workerCount(unsigned requested)
   return std::max<std::size_t>(1, std::min<std::size_t>(t, 16));
 }
 
-/** Runs f(w) for w in [0, \a count): worker 0 on the calling thread, the others on their
- *  own threads; rethrows the first exception after all have joined. */
+/** Runs fn(ctx, w) for w in [1, \a count) on the library's pool threads (kept between
+ *  calls) and fn(ctx, 0) on the calling thread, and returns when all are done; fn must
+ *  not throw. Returns false, having run nothing, when the pool is taken (a call from
+ *  another thread, a nested call) or in a forked child. Defined in src/worker_pool.cpp. */
+PCL_LOOPS_EXPORTS bool
+runOnPool(std::size_t count, void (*fn)(void*, std::size_t), void* ctx);
+
+/** Runs f(w) for w in [0, \a count): worker 0 on the calling thread, the others on the
+ *  library's pool threads (or, when the pool is taken, on threads of their own); rethrows
+ *  the first exception after all have finished. */
 template <typename F>
 void
 runWorkers(std::size_t count, F&& f)
@@ -32,6 +43,26 @@ runWorkers(std::size_t count, F&& f)
     return;
   }
   std::vector<std::exception_ptr> errors(count);
+  struct Context
+  {
+    std::remove_reference_t<F>* f;
+    std::vector<std::exception_ptr>* errors;
+  } context{&f, &errors};
+  auto call = [](void* p, std::size_t w) {
+    Context& c = *static_cast<Context*>(p);
+    try {
+      (*c.f)(w);
+    }
+    catch (...) {
+      (*c.errors)[w] = std::current_exception();
+    }
+  };
+  if (runOnPool(count, call, &context)) {
+    for (auto& e : errors)
+      if (e)
+        std::rethrow_exception(e);
+    return;
+  }
   std::vector<std::thread> threads;
   threads.reserve(count - 1);
   for (std::size_t w = 1; w < count; ++w)
