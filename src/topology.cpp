@@ -683,14 +683,19 @@ struct PrunePotential
 class TreeSearch
 {
 public:
-  explicit TreeSearch(const Component& comp)
+  /** \a heap: a priority queue shared with the other searches of the same worker
+   *  (they run one at a time; nullptr: its own). */
+  explicit TreeSearch(const Component& comp, RadixHeap* heap = nullptr)
     : c_(comp)
     , n_(comp.vertices.size())
     , dist_(n_, kInf)
     , parent_edge_(n_, -1)
     , parent_(n_, -1)
     , slot_(n_, -1)
+    , heap_(heap ? *heap : own_heap_)
   {}
+  TreeSearch(const TreeSearch&) = delete;
+  TreeSearch& operator=(const TreeSearch&) = delete;
 
   /** Grows the tree of \a root up to \a radius (inclusive), offering every non-tree edge
    *  between settled vertices with a non-zero class to \a pool. \a radius may shrink
@@ -970,7 +975,8 @@ private:
   std::vector<int> order_;
   std::vector<Word> classes_;
   std::vector<Word> key_; // run(): the class of the current non-tree edge
-  RadixHeap heap_;
+  RadixHeap own_heap_;
+  RadixHeap& heap_;
   std::vector<char> stop_mark_; // runUntil's targets
   std::size_t stop_left_ = 0;   // targets not settled yet (0: no stop)
   double best_weight_ = kInf;
@@ -988,7 +994,12 @@ private:
 class MultiSourceSearch
 {
 public:
-  explicit MultiSourceSearch(const Component& comp) : c_(comp), dist_(comp.vertices.size(), kInf) {}
+  /** \a heap: as for TreeSearch. */
+  explicit MultiSourceSearch(const Component& comp, RadixHeap* heap = nullptr)
+    : c_(comp), dist_(comp.vertices.size(), kInf), heap_(heap ? *heap : own_heap_)
+  {}
+  MultiSourceSearch(const MultiSourceSearch&) = delete;
+  MultiSourceSearch& operator=(const MultiSourceSearch&) = delete;
 
   /** Distances from \a sources up to \a radius. With \a targets, the search stops once
    *  they are all settled: then only their distances (and those of the vertices settled
@@ -1052,7 +1063,8 @@ private:
   std::vector<char> mark_; // the targets of the current run
   std::size_t settled_ = 0;
   std::vector<int> touched_;
-  RadixHeap heap_;
+  RadixHeap own_heap_;
+  RadixHeap& heap_;
 };
 
 /** The next level's radius after one of radius \a rho whose first uncertified loop
@@ -1896,7 +1908,13 @@ computeShortestBasis(const LoopComplex& c,
       std::fprintf(stderr, "  component of %zu vertices ready, search so far %.1f ms\n", comp.vertices.size(), msSince(t1));
     std::size_t W = comp.words;
     const int nc = static_cast<int>(comp.vertices.size());
-    TreeSearch ts(comp);
+    // One priority queue per worker, shared by its searches (they run one at a time):
+    // each keeps the capacity of its largest search, which with one per search added
+    // up to about 1/8 of the loop stage's peak on small clouds.
+    RadixHeap main_heap;
+    std::vector<RadixHeap> worker_heaps(static_cast<std::size_t>(std::max(workers - 1, 0)));
+    auto heapOf = [&](std::size_t t) { return t == 0 ? &main_heap : &worker_heaps[t - 1]; };
+    TreeSearch ts(comp, &main_heap);
     CandidatePool pool(W);
     // Workers only pay off on large components; the result does not depend on them.
     const bool parallel = workers > 1 && static_cast<std::size_t>(nc) >= options.parallel_min_vertices;
@@ -2222,7 +2240,7 @@ computeShortestBasis(const LoopComplex& c,
         runSlices(static_cast<std::size_t>(parallel ? workers : 1), fresh.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
           std::unique_ptr<TreeSearch> own;
           if (t > 0)
-            own = std::make_unique<TreeSearch>(comp);
+            own = std::make_unique<TreeSearch>(comp, heapOf(t));
           TreeSearch& tt = t == 0 ? ts : *own;
           for (std::size_t i = b; i < e; ++i) {
             st[i] = tt.run(fresh[i], kInf, &tpools[i], nullptr, &cn[i]);
@@ -2279,7 +2297,7 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<std::vector<double>> helper_lower;
       if (parallel)
         for (int t = 1; t < workers; ++t) {
-          helpers.push_back(std::make_unique<TreeSearch>(comp));
+          helpers.push_back(std::make_unique<TreeSearch>(comp, heapOf(static_cast<std::size_t>(t))));
           helper_lower.emplace_back(static_cast<std::size_t>(nc), 0.0);
         }
       std::vector<double> lower_next(static_cast<std::size_t>(nc), 0.0);
@@ -2293,7 +2311,7 @@ computeShortestBasis(const LoopComplex& c,
       // interleaved (far_dist[j][x * far_stride[j] + k]).
       std::vector<std::vector<float>> far_dist;
       std::vector<std::size_t> far_stride;
-      MultiSourceSearch ms(comp);
+      MultiSourceSearch ms(comp, &main_heap);
       std::vector<std::unique_ptr<MultiSourceSearch>> far_searches; // workers 1.. (lazily)
       std::vector<int> block;
       std::vector<std::vector<int>> raised; // per worker: bounds raised in this block
@@ -2672,7 +2690,7 @@ computeShortestBasis(const LoopComplex& c,
                   tasks.push_back({j, t, {}, {}});
           const std::size_t far_workers = parallel && tasks.size() > 1 ? static_cast<std::size_t>(workers) : 1;
           while (far_searches.size() + 1 < far_workers)
-            far_searches.push_back(std::make_unique<MultiSourceSearch>(comp));
+            far_searches.push_back(std::make_unique<MultiSourceSearch>(comp, heapOf(far_searches.size() + 1)));
           const std::size_t far_count = std::max<std::size_t>(1, std::min(far_workers, tasks.size()));
           detail::runWorkers(far_count, [&](std::size_t w) {
             MultiSourceSearch& m = w == 0 ? ms : *far_searches[w - 1];

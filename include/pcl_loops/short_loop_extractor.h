@@ -121,7 +121,8 @@ public:
   }
   /** \brief Worker threads of the exact search (PCL's setNumberOfThreads convention:
    *  0 = one per hardware thread, the default; 1 = the calling thread only). The loops
-   *  are the same for every count. */
+   *  are the same for every count. The helper threads are the library's own, kept
+   *  asleep between calls (see README, --threads). */
   inline void
   setNumberOfThreads(unsigned int threads)
   {
