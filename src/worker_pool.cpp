@@ -3,11 +3,11 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * The threads behind detail::runWorkers, kept between calls: a parallel section wakes a
- * sleeping thread instead of creating one. On the 2-core benchmark VM (bench/README.md)
- * a thread created while its creator keeps working waited about 1.9 ms (median) before
- * it ran, a thread asleep on a condition variable about 7 us; the loop stage on a 4k
- * cloud runs about 30 such sections of 0.1-3 ms each. (Polling for the next section
- * instead of sleeping was tried and made that loop stage slower on this VM.)
+ * sleeping thread instead of creating one. On the 2-core benchmark VM a thread created
+ * while its creator keeps working started about 2.4 ms late, a pool thread woken here
+ * about 10 us (pcl_loops_bench_threads, bench/README.md "Worker threads"); the loop stage
+ * on a 4k cloud runs about 30 sections of 0.1-3 ms each. (Polling for the next section
+ * instead of sleeping was tried and made that loop stage slower on the VM.)
  */
 #include <pcl_loops/impl/workers.hpp>
 
