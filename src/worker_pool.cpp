@@ -32,8 +32,9 @@ class WorkerPool
 public:
   /** Runs fn(ctx, w) for w in [1, count) on the pool's threads and fn(ctx, 0) here;
    *  false (nothing run) when the pool is in use by another call, when called from one
-   *  of its own threads, or in a child process after fork (the pool's threads are not
-   *  there): the caller then uses threads of its own. */
+   *  of its own threads, in a child process after fork (the pool's threads are not
+   *  there), or when no more threads can be started: the caller then uses threads of
+   *  its own (and gets the error if it cannot start them either). */
   bool
   run(std::size_t count, void (*fn)(void*, std::size_t), void* ctx)
   {
@@ -44,9 +45,15 @@ public:
       return false;
     {
       std::lock_guard<std::mutex> lock(m_);
-      while (threads_.size() + 1 < count) {
-        const std::size_t index = threads_.size() + 1;
-        threads_.emplace_back([this, index] { workerMain(index); });
+      try {
+        while (threads_.size() + 1 < count) {
+          const std::size_t index = threads_.size() + 1;
+          threads_.emplace_back([this, index] { workerMain(index); });
+        }
+      }
+      catch (...) { // no more threads (std::system_error): the pool stays as it is
+        busy_.store(false, std::memory_order_release);
+        return false;
       }
       fn_ = fn;
       ctx_ = ctx;
