@@ -1,10 +1,11 @@
 /*
- * pcl_loops — what a parallel section costs: two workers each doing a fixed piece of
- * work, started (a) on a fresh std::thread per section, as runWorkers did before the
- * pool, (b) through detail::runWorkers (the library's pool), (c) both pieces on the
- * calling thread. Sections follow each other after a short idle gap (1 ms sleep, not
- * timed), as the loop stage's do between its serial parts. Manual time: only the
- * section is timed. See bench/README.md ("Worker threads").
+ * pcl_loops — what a parallel section costs. How late a new std::thread and a woken pool
+ * thread start; and two workers each doing a fixed piece of work, started (a) on a fresh
+ * std::thread per section, as runWorkers did before the pool, (b) through
+ * detail::runWorkers (the library's pool), (c) both pieces on the calling thread. Each
+ * measurement follows a short idle gap (1 ms sleep, not timed), as the loop stage's
+ * sections follow its serial parts. Manual time: only the measured part is timed. See
+ * bench/README.md ("Worker threads").
  */
 #include <pcl_loops/impl/workers.hpp>
 
@@ -18,7 +19,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/** About state.range(0) microseconds of arithmetic on this machine (calibrated below). */
+/** \a iterations steps of arithmetic (iterationsPerMicrosecond() per microsecond). */
 double
 work(long iterations)
 {

@@ -409,8 +409,7 @@ buildComplex(const double* xyz,
     out.triangles[kept_triangles++] = {e0, e1, e2};
   }
   out.triangles.resize(kept_triangles);
-  if (!out.triangles.empty())
-    sortTriangles(out);
+  sortTriangles(out);
   std::sort(out.tetrahedra.begin(), out.tetrahedra.end());
   if (stats)
     stats->extraction_ms = ms(t2, Clock::now());

@@ -1909,8 +1909,8 @@ computeShortestBasis(const LoopComplex& c,
     std::size_t W = comp.words;
     const int nc = static_cast<int>(comp.vertices.size());
     // One priority queue per worker, shared by its searches (they run one at a time):
-    // each keeps the capacity of its largest search, which with one per search added
-    // up to about 1/8 of the loop stage's peak on small clouds.
+    // a queue keeps the capacity of its largest search (five of 34-180 KB, one per
+    // search, on the 4k mug at 8 x before).
     RadixHeap main_heap;
     std::vector<RadixHeap> worker_heaps(static_cast<std::size_t>(std::max(workers - 1, 0)));
     auto heapOf = [&](std::size_t t) { return t == 0 ? &main_heap : &worker_heaps[t - 1]; };

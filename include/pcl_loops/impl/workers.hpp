@@ -27,7 +27,8 @@ workerCount(unsigned requested)
 /** Runs fn(ctx, w) for w in [1, \a count) on the library's pool threads (kept between
  *  calls) and fn(ctx, 0) on the calling thread, and returns when all are done; fn must
  *  not throw. Returns false, having run nothing, when the pool is taken (a call from
- *  another thread, a nested call) or in a forked child. Defined in src/worker_pool.cpp. */
+ *  another thread, a nested call), in a forked child, or when no more threads can be
+ *  started. Defined in src/worker_pool.cpp. */
 PCL_LOOPS_EXPORTS bool
 runOnPool(std::size_t count, void (*fn)(void*, std::size_t), void* ctx);
 
@@ -57,31 +58,15 @@ runWorkers(std::size_t count, F&& f)
       (*c.errors)[w] = std::current_exception();
     }
   };
-  if (runOnPool(count, call, &context)) {
-    for (auto& e : errors)
-      if (e)
-        std::rethrow_exception(e);
-    return;
+  if (!runOnPool(count, call, &context)) {
+    std::vector<std::thread> threads;
+    threads.reserve(count - 1);
+    for (std::size_t w = 1; w < count; ++w)
+      threads.emplace_back([&, w] { call(&context, w); });
+    call(&context, 0);
+    for (auto& t : threads)
+      t.join();
   }
-  std::vector<std::thread> threads;
-  threads.reserve(count - 1);
-  for (std::size_t w = 1; w < count; ++w)
-    threads.emplace_back([&, w] {
-      try {
-        f(w);
-      }
-      catch (...) {
-        errors[w] = std::current_exception();
-      }
-    });
-  try {
-    f(std::size_t(0));
-  }
-  catch (...) {
-    errors[0] = std::current_exception();
-  }
-  for (auto& t : threads)
-    t.join();
   for (auto& e : errors)
     if (e)
       std::rethrow_exception(e);
