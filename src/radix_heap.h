@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -16,16 +17,30 @@ namespace pcl_loops {
 namespace detail {
 
 /** Monotone priority queue (radix heap) for Dijkstra: keys are non-negative doubles,
- *  ordered like their bit patterns, and never below the last key popped. */
+ *  ordered like their bit patterns, and never below the last key popped.
+ *
+ *  Each bucket is a list of fixed chunks of entries taken from one store and given
+ *  back as soon as the bucket no longer needs them. (With a std::vector per bucket,
+ *  each kept the capacity of its own largest fill: a search passes through some 30
+ *  buckets and most of the queue sits in each of them at some point, so the vectors
+ *  held about 10 times the largest queue, e.g. 10-12 k entries for 1.1-1.2 k queued at
+ *  once on the 4k mug at 8 x.) The entries keep the order they had with one vector per
+ *  bucket: appended at a bucket's end, bucket 0 taken from its end, the others read
+ *  first to last. */
 class RadixHeap
 {
 public:
+  RadixHeap() = default;
+  RadixHeap(RadixHeap&&) = default;
+  RadixHeap& operator=(RadixHeap&&) = default;
+
   void
   clear()
   {
-    for (std::uint64_t m = used_; m; m &= m - 1)
-      buckets_[__builtin_ctzll(m)].clear();
-    buckets_[64].clear();
+    release(0);
+    release(64);
+    for (std::uint64_t m = used_ & ~std::uint64_t(1); m; m &= m - 1)
+      release(static_cast<std::size_t>(__builtin_ctzll(m)));
     used_ = 0;
     last_ = 0;
     size_ = 0;
@@ -34,6 +49,13 @@ public:
   empty() const
   {
     return size_ == 0;
+  }
+  /** Entries the queue has room for (its chunks): at most 64 per bucket used plus the
+   *  most entries queued at once, rounded up to chunks of 64. */
+  std::size_t
+  capacity() const
+  {
+    return owned_.size() * kChunk;
   }
   void
   push(double key, int value)
@@ -47,23 +69,11 @@ public:
   std::pair<double, int>
   pop()
   {
-    if (buckets_[0].empty()) {
-      // The first non-empty bucket (a bit per bucket: with double keys the scan would
-      // pass some 40 empty ones, the mantissa's high bits, every time).
-      const std::uint64_t rest = used_ & ~std::uint64_t(1);
-      const std::size_t i = rest ? static_cast<std::size_t>(__builtin_ctzll(rest)) : 64;
-      std::uint64_t m = buckets_[i][0].first;
-      for (const auto& e : buckets_[i])
-        m = std::min(m, e.first);
-      last_ = m;
-      if (i < 64)
-        used_ &= ~(std::uint64_t(1) << i);
-      for (const auto& e : buckets_[i])
-        put(bucketOf(e.first), e); // to a lower bucket than i
-      buckets_[i].clear();
-    }
-    const auto e = buckets_[0].back();
-    buckets_[0].pop_back();
+    if (tail_[0] == head_[0])
+      refill();
+    const Entry e = *--tail_[0];
+    if (tail_[0] == begin_[0] && tail_[0] != head_[0])
+      dropLastChunk(0);
     --size_;
     double key;
     std::memcpy(&key, &e.first, sizeof(key));
@@ -71,6 +81,9 @@ public:
   }
 
 private:
+  using Entry = std::pair<std::uint64_t, int>;
+  static constexpr std::size_t kChunk = 64; // entries per chunk (1 KB)
+
   static std::uint64_t
   bits(double x)
   {
@@ -83,15 +96,104 @@ private:
   {
     return k == last_ ? 0 : static_cast<std::size_t>(64 - __builtin_clzll(k ^ last_));
   }
-  void
-  put(std::size_t b, std::pair<std::uint64_t, int> e)
+  /** Bucket 0 is empty: the first non-empty bucket's entries go to lower buckets, the
+   *  least of them to bucket 0. (Out of line, like the chunk hand-overs: push and pop
+   *  stay small where they are inlined.) */
+  __attribute__((noinline)) void
+  refill()
   {
-    buckets_[b].push_back(e);
-    if (b < 64)
-      used_ |= std::uint64_t(1) << b;
+    // The first non-empty bucket (a bit per bucket: with double keys the scan would
+    // pass some 40 empty ones, the mantissa's high bits, every time).
+    const std::uint64_t rest = used_ & ~std::uint64_t(1);
+    const std::size_t i = rest ? static_cast<std::size_t>(__builtin_ctzll(rest)) : 64;
+    std::vector<Entry*>& ch = chunks_[i];
+    const std::size_t nch = ch.size();
+    const Entry* const tail = tail_[i];
+    std::uint64_t m = head_[i]->first;
+    if (nch == 1) { // the common case: one chunk
+      for (const Entry* x = head_[i]; x != tail; ++x)
+        m = std::min(m, x->first);
+      last_ = m;
+      if (i < 64)
+        used_ &= ~(std::uint64_t(1) << i);
+      for (const Entry* x = head_[i]; x != tail; ++x)
+        put(bucketOf(x->first), *x);
+      tail_[i] = head_[i];
+      return;
+    }
+    for (std::size_t c = 0; c < nch; ++c)
+      for (const Entry *x = ch[c], *xe = c + 1 < nch ? x + kChunk : tail; x != xe; ++x)
+        m = std::min(m, x->first);
+    last_ = m;
+    if (i < 64)
+      used_ &= ~(std::uint64_t(1) << i);
+    // Each chunk but the first is given back once read (the lower buckets may take it).
+    for (std::size_t c = 0; c < nch; ++c) {
+      for (const Entry *x = ch[c], *xe = c + 1 < nch ? x + kChunk : tail; x != xe; ++x)
+        put(bucketOf(x->first), *x);
+      if (c > 0)
+        free_.push_back(ch[c]);
+    }
+    ch.resize(1);
+    tail_[i] = begin_[i] = head_[i];
+    end_[i] = head_[i] + kChunk;
   }
-  std::vector<std::pair<std::uint64_t, int>> buckets_[65];
-  std::uint64_t used_ = 0; // bit b > 0: buckets_[b] is not empty (bit 0 may stay set)
+  /** The last chunk of bucket \a i (not its first) is empty: given back. */
+  __attribute__((noinline)) void
+  dropLastChunk(std::size_t i)
+  {
+    free_.push_back(chunks_[i].back());
+    chunks_[i].pop_back();
+    begin_[i] = chunks_[i].back();
+    tail_[i] = end_[i] = begin_[i] + kChunk;
+  }
+  void
+  put(std::size_t i, const Entry& e)
+  {
+    if (tail_[i] == end_[i])
+      grow(i);
+    *tail_[i]++ = e;
+    if (i < 64)
+      used_ |= std::uint64_t(1) << i;
+  }
+  /** Bucket \a i's last chunk is full (or it has none): one more. */
+  __attribute__((noinline)) void
+  grow(std::size_t i)
+  {
+    if (free_.empty()) {
+      owned_.emplace_back(new Entry[kChunk]);
+      free_.push_back(owned_.back().get());
+    }
+    chunks_[i].push_back(free_.back());
+    free_.pop_back();
+    tail_[i] = begin_[i] = chunks_[i].back();
+    end_[i] = tail_[i] + kChunk;
+    if (chunks_[i].size() == 1)
+      head_[i] = tail_[i];
+  }
+  /** Empties bucket \a i; it keeps its first chunk. */
+  void
+  release(std::size_t i)
+  {
+    if (chunks_[i].size() > 1) {
+      free_.insert(free_.end(), chunks_[i].begin() + 1, chunks_[i].end());
+      chunks_[i].resize(1);
+    }
+    tail_[i] = begin_[i] = head_[i];
+    end_[i] = head_[i] ? head_[i] + kChunk : nullptr;
+  }
+
+  // Bucket i: the chunks chunks_[i] (all full but the last), its first head_[i] (kept
+  // while the bucket is empty), and in the last one begin_[i] <= tail_[i] (the next
+  // free entry) <= end_[i]. All null before the bucket's first entry.
+  Entry* tail_[65] = {};
+  Entry* end_[65] = {};
+  Entry* head_[65] = {};
+  Entry* begin_[65] = {};
+  std::vector<Entry*> chunks_[65];
+  std::vector<std::unique_ptr<Entry[]>> owned_; // every chunk
+  std::vector<Entry*> free_;                    // the chunks not in a bucket
+  std::uint64_t used_ = 0; // bit b > 0: bucket b is not empty (bit 0 may stay set)
   std::uint64_t last_ = 0;
   std::size_t size_ = 0;
 };

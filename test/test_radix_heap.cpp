@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstddef>
 #include <limits>
 #include <map>
@@ -164,6 +166,140 @@ TEST(RadixHeap, EqualKeysComeOutInAFixedOrder)
   EXPECT_EQ(first, run());
   std::set<int> distinct(first.begin(), first.end());
   EXPECT_EQ(distinct.size(), 80u);
+}
+
+// The queue as it was before its buckets became chunk lists: one std::vector per
+// bucket. The chunk lists must give the same pops in the same order (the searches'
+// trees, and so the loops reported, follow the order among equal keys).
+class VectorBucketHeap
+{
+public:
+  void clear()
+  {
+    for (auto& b : buckets_)
+      b.clear();
+    last_ = 0;
+    size_ = 0;
+  }
+  bool empty() const { return size_ == 0; }
+  std::size_t capacity() const
+  {
+    std::size_t n = 0;
+    for (const auto& b : buckets_)
+      n += b.capacity();
+    return n;
+  }
+  void push(double key, int value)
+  {
+    std::uint64_t k;
+    std::memcpy(&k, &key, sizeof k);
+    buckets_[bucketOf(k)].push_back({k, value});
+    ++size_;
+  }
+  std::pair<double, int> pop()
+  {
+    if (buckets_[0].empty()) {
+      std::size_t i = 1;
+      while (buckets_[i].empty())
+        ++i;
+      std::uint64_t m = buckets_[i][0].first;
+      for (const auto& e : buckets_[i])
+        m = std::min(m, e.first);
+      last_ = m;
+      for (const auto& e : buckets_[i])
+        buckets_[bucketOf(e.first)].push_back(e);
+      buckets_[i].clear();
+    }
+    const auto e = buckets_[0].back();
+    buckets_[0].pop_back();
+    --size_;
+    double key;
+    std::memcpy(&key, &e.first, sizeof key);
+    return {key, e.second};
+  }
+
+private:
+  std::size_t bucketOf(std::uint64_t k) const
+  {
+    return k == last_ ? 0 : static_cast<std::size_t>(64 - __builtin_clzll(k ^ last_));
+  }
+  std::vector<std::pair<std::uint64_t, int>> buckets_[65];
+  std::uint64_t last_ = 0;
+  std::size_t size_ = 0;
+};
+
+TEST(RadixHeap, PopsInTheOrderOfOneVectorPerBucket)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  RadixHeap heap;
+  VectorBucketHeap reference;
+  for (int round = 0; round < 6; ++round) {
+    // Batches of several hundred entries with many ties (a few distinct steps), so that
+    // buckets take several chunks of 64 and bucket 0 holds long runs of equal keys.
+    double last = 0.0;
+    int value = 0;
+    for (int step = 0; step < 3000; ++step) {
+      if (unit(rng) < 0.1 || reference.empty()) {
+        // Keys on a coarse grid ahead of the last one (ties), rarely the last one itself.
+        const int n = 1 + static_cast<int>(unit(rng) * (round % 2 ? 300 : 20));
+        const double grid = round < 3 ? 0.25 : 1e-3 * (1 + unit(rng));
+        for (int j = 0; j < n; ++j) {
+          const double k = last + (unit(rng) < 0.05 ? 0.0 : grid * (1 + std::floor(unit(rng) * 3)));
+          heap.push(k, value);
+          reference.push(k, value);
+          ++value;
+        }
+      }
+      else {
+        ASSERT_FALSE(heap.empty());
+        const auto a = heap.pop();
+        const auto b = reference.pop();
+        ASSERT_EQ(a, b) << "round " << round << ", step " << step;
+        last = a.first;
+      }
+    }
+    if (round % 2 == 0) {
+      while (!reference.empty()) {
+        ASSERT_FALSE(heap.empty());
+        ASSERT_EQ(heap.pop(), reference.pop());
+      }
+      EXPECT_TRUE(heap.empty());
+    }
+    // Odd rounds leave entries behind: clear() must drop them all.
+    heap.clear();
+    reference.clear();
+  }
+}
+
+TEST(RadixHeap, HoldsRoomForTheLargestQueueNotForEveryBucketsLargest)
+{
+  // A Dijkstra-like sweep: a frontier of ~F keys just ahead of the last popped key,
+  // crossing many binary orders of magnitude, so that most of the queue passes through
+  // some 30 buckets in turn. One vector per bucket kept each bucket's own largest fill
+  // (about ten times F); the chunks are shared.
+  RadixHeap heap;
+  VectorBucketHeap reference; // the same workload, to show what it costs there
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int F = 2000;
+  for (int i = 0; i < F; ++i) {
+    const double k = unit(rng) * 1e-3;
+    heap.push(k, i);
+    reference.push(k, i);
+  }
+  for (int step = 0; step < 200000; ++step) {
+    const auto top = heap.pop();
+    ASSERT_EQ(top, reference.pop());
+    // Each pop pushes one key a little ahead (a relaxed neighbour): the queue stays F.
+    const double k = top.first * (1.0 + 0.01 * unit(rng)) + 1e-4 * unit(rng);
+    heap.push(k, top.second);
+    reference.push(k, top.second);
+  }
+  const std::size_t bound = F + 65 * 64;
+  EXPECT_GT(heap.capacity(), 0u);
+  EXPECT_LE(heap.capacity(), bound);
+  EXPECT_GT(reference.capacity(), 2 * bound) << "the workload does not show the vectors' growth";
 }
 
 } // namespace
