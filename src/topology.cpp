@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <exception>
 #include <queue>
@@ -1229,7 +1230,8 @@ expansionCaps(const std::vector<std::pair<Candidate, std::vector<Word>>>& basis,
 
 Component
 makeComponent(const LoopComplex& c,
-              const Annotation& a,
+              Annotation& a,
+              bool last,
               const std::vector<int>& comp_vertices,
               int class_begin,
               int g,
@@ -1276,10 +1278,18 @@ makeComponent(const LoopComplex& c,
       edge_to_local[static_cast<std::size_t>(edges[le])] = static_cast<int>(le);
   }
   if (all_edges && class_begin == 0 && a.offsets.size() == m + 1) {
-    // The complex's annotation as it is (local edge and class ids are the global ones).
-    comp.num_edges = m;
-    comp.ann_off = a.offsets.data();
-    comp.ann_id = a.ids.data();
+    // The complex's annotation as it is (local edge and class ids are the global ones):
+    // moved here when no other component needs it (a projection then frees it).
+    if (last) {
+      comp.ann_offsets = std::move(a.offsets);
+      comp.ann_ids = std::move(a.ids);
+      comp.useOwnAnnotation();
+    }
+    else {
+      comp.num_edges = m;
+      comp.ann_off = a.offsets.data();
+      comp.ann_id = a.ids.data();
+    }
   }
   else {
     comp.ann_offsets.assign(m + 1, 0);
@@ -1896,14 +1906,24 @@ computeShortestBasis(const LoopComplex& c,
   const int workers = static_cast<int>(detail::workerCount(static_cast<unsigned>(std::max(options.threads, 0))));
   std::vector<int> global_to_local(c.numVertices(), -1);
   std::vector<int> edge_to_local; // entries of the current component (see makeComponent)
+  int last_with_classes = -1; // the annotation's arrays are not needed past its component
+  for (int k = 0; k < ann.num_components; ++k)
+    if (class_begin[static_cast<std::size_t>(k) + 1] > class_begin[static_cast<std::size_t>(k)])
+      last_with_classes = k;
   for (int k = 0; k < ann.num_components; ++k) {
     int g = class_begin[static_cast<std::size_t>(k) + 1] - class_begin[static_cast<std::size_t>(k)];
     if (g == 0)
       continue;
     ++out.stats.components_with_loops;
-    Component comp = makeComponent(c, ann, comp_vertices[static_cast<std::size_t>(k)],
+    Component comp = makeComponent(c, ann, k == last_with_classes, comp_vertices[static_cast<std::size_t>(k)],
                                    class_begin[static_cast<std::size_t>(k)], g, global_to_local,
                                    edge_to_local, static_cast<std::size_t>(workers));
+    if (k == last_with_classes) {
+      // Copied or moved into the component (98 KB on the 4k mug, beside the component's
+      // projected annotation at the search's peak before).
+      std::vector<int>().swap(ann.offsets);
+      std::vector<int>().swap(ann.ids);
+    }
     if (debug && comp.vertices.size() >= 100000)
       std::fprintf(stderr, "  component of %zu vertices ready, search so far %.1f ms\n", comp.vertices.size(), msSince(t1));
     std::size_t W = comp.words;
@@ -2485,6 +2505,17 @@ computeShortestBasis(const LoopComplex& c,
               }
           });
           support_mask.clear();
+          // The trees' supports at their exact sizes (grown by push_back, their capacity
+          // was up to twice that: 50-100 KB at the peak of the 4k mug at 8 x).
+          for (int t = 0; t < K; ++t) {
+            std::size_t n_support = 0, n_bits = 0;
+            for (const SupportPart& part : parts) {
+              n_support += part.tree_support[static_cast<std::size_t>(t)].size();
+              n_bits += part.tree_bits[static_cast<std::size_t>(t)].size();
+            }
+            tree_support[static_cast<std::size_t>(t)].reserve(n_support);
+            tree_bits[static_cast<std::size_t>(t)].reserve(n_bits);
+          }
           for (SupportPart& part : parts) {
             for (std::size_t q = 0; q < count.size(); ++q)
               count[q] += part.count[q];
@@ -2679,15 +2710,27 @@ computeShortestBasis(const LoopComplex& c,
           struct FarTask
           {
             int j, t;
+            std::size_t k;          // D_j^t's place in far_dist[j] (its k-th task)
             std::vector<double> lb; // 2 d(r, support) per root r of class j
-            std::vector<float> f;   // D_j^t for the corridors
           };
           std::vector<FarTask> tasks;
           for (int j = 0; j < gq; ++j)
-            if (!roots_of[static_cast<std::size_t>(j)].empty())
+            if (!roots_of[static_cast<std::size_t>(j)].empty()) {
+              std::size_t cnt = 0;
               for (int t = 0; t < K; ++t)
                 if (t != pick[static_cast<std::size_t>(j)])
-                  tasks.push_back({j, t, {}, {}});
+                  tasks.push_back({j, t, cnt++, {}});
+              if (corridors) {
+                // Each task writes its column of the interleaved array itself (before:
+                // a column per task, all alive until they were interleaved: 160 KB at
+                // the peak of the 4k mug at 8 x).
+                far_stride[static_cast<std::size_t>(j)] = cnt;
+                far_dist[static_cast<std::size_t>(j)].resize(static_cast<std::size_t>(nc) * cnt);
+              }
+            }
+          // One lock per class: tasks of the same class on two workers write the same
+          // cache lines (adjacent floats), so they take turns rather than share them.
+          std::unique_ptr<std::mutex[]> far_locks(corridors ? new std::mutex[static_cast<std::size_t>(gq)] : nullptr);
           const std::size_t far_workers = parallel && tasks.size() > 1 ? static_cast<std::size_t>(workers) : 1;
           while (far_searches.size() + 1 < far_workers)
             far_searches.push_back(std::make_unique<MultiSourceSearch>(comp, heapOf(far_searches.size() + 1)));
@@ -2714,13 +2757,15 @@ computeShortestBasis(const LoopComplex& c,
               if (corridors) {
                 // Kept as floats rounded down (beyond far_radius only "> far_radius" is
                 // known).
-                task.f.resize(static_cast<std::size_t>(nc));
-                for (std::size_t x = 0; x < task.f.size(); ++x) {
+                const std::size_t cnt = far_stride[static_cast<std::size_t>(j)];
+                float* fj = far_dist[static_cast<std::size_t>(j)].data() + task.k;
+                std::lock_guard<std::mutex> lock(far_locks[static_cast<std::size_t>(j)]);
+                for (std::size_t x = 0; x < static_cast<std::size_t>(nc); ++x) {
                   const double dx = std::min(dj[x], far_radius);
                   float fx = static_cast<float>(dx);
                   if (static_cast<double>(fx) > dx)
                     fx = std::nextafter(fx, 0.0f);
-                  task.f[x] = fx;
+                  fj[x * cnt] = fx;
                 }
               }
             }
@@ -2732,22 +2777,9 @@ computeShortestBasis(const LoopComplex& c,
             const auto& rj = roots_of[static_cast<std::size_t>(j)];
             for (int r : rj)
               lbj[static_cast<std::size_t>(r)] = 0.0;
-            const std::size_t q0 = q;
             for (; q < tasks.size() && tasks[q].j == j; ++q)
               for (std::size_t i = 0; i < rj.size(); ++i)
                 lbj[static_cast<std::size_t>(rj[i])] = std::max(lbj[static_cast<std::size_t>(rj[i])], tasks[q].lb[i]);
-            if (corridors) {
-              const std::size_t cnt = q - q0;
-              std::vector<float>& fj = far_dist[static_cast<std::size_t>(j)];
-              fj.resize(static_cast<std::size_t>(nc) * cnt);
-              for (std::size_t k = 0; k < cnt; ++k) {
-                std::vector<float>& f = tasks[q0 + k].f;
-                for (std::size_t x = 0; x < static_cast<std::size_t>(nc); ++x)
-                  fj[x * cnt + k] = f[x];
-                f = std::vector<float>();
-              }
-              far_stride[static_cast<std::size_t>(j)] = cnt;
-            }
             for (int r : rj) {
               skip_bound[static_cast<std::size_t>(r)] =
                   std::min(skip_bound[static_cast<std::size_t>(r)], lbj[static_cast<std::size_t>(r)]);
