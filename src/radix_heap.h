@@ -19,8 +19,9 @@ namespace detail {
 /** Monotone priority queue (radix heap) for Dijkstra: keys are non-negative doubles,
  *  ordered like their bit patterns, and never below the last key popped.
  *
- *  Each bucket is a list of fixed chunks of entries taken from one store and given
- *  back as soon as the bucket no longer needs them. (With a std::vector per bucket,
+ *  Each bucket is a list of fixed chunks of 64 entries, taken from the queue's own
+ *  free chunks (allocated in slabs) and given back as soon as the bucket no longer
+ *  needs them; an empty bucket keeps its first chunk. (With a std::vector per bucket,
  *  each kept the capacity of its own largest fill: a search passes through some 30
  *  buckets and most of the queue sits in each of them at some point, so the vectors
  *  held about 10 times the largest queue, e.g. 10-12 k entries for 1.1-1.2 k queued at
@@ -51,11 +52,11 @@ public:
     return size_ == 0;
   }
   /** Entries the queue has room for (its chunks): at most 64 per bucket used plus the
-   *  most entries queued at once, rounded up to chunks of 64. */
+   *  most entries queued at once, rounded up to chunks of 64 and to slabs of 8 chunks. */
   std::size_t
   capacity() const
   {
-    return owned_.size() * kChunk;
+    return owned_.size() * kSlab * kChunk;
   }
   void
   push(double key, int value)
@@ -69,10 +70,12 @@ public:
   std::pair<double, int>
   pop()
   {
-    if (tail_[0] == head_[0])
+    // Empty: its last chunk is its first, and empty. (Not tail == head alone: the end of
+    // a full last chunk may be the start of the first one in memory.)
+    if (tail_[0] == begin_[0] && begin_[0] == head_[0])
       refill();
     const Entry e = *--tail_[0];
-    if (tail_[0] == begin_[0] && tail_[0] != head_[0])
+    if (tail_[0] == begin_[0] && begin_[0] != head_[0]) // the last chunk is empty
       dropLastChunk(0);
     --size_;
     double key;
@@ -83,6 +86,7 @@ public:
 private:
   using Entry = std::pair<std::uint64_t, int>;
   static constexpr std::size_t kChunk = 64; // entries per chunk (1 KB)
+  static constexpr std::size_t kSlab = 8;   // chunks per allocation
 
   static std::uint64_t
   bits(double x)
@@ -161,8 +165,12 @@ private:
   grow(std::size_t i)
   {
     if (free_.empty()) {
-      owned_.emplace_back(new Entry[kChunk]);
-      free_.push_back(owned_.back().get());
+      // A slab of chunks, handed out from its end: a bucket's next chunk then often lies
+      // just below the one before, so the end of one chunk is the start of another
+      // (which the emptiness test in pop() must tell apart; the tests meet it at once).
+      owned_.emplace_back(new Entry[kChunk * kSlab]);
+      for (std::size_t c = 0; c < kSlab; ++c)
+        free_.push_back(owned_.back().get() + c * kChunk);
     }
     chunks_[i].push_back(free_.back());
     free_.pop_back();
@@ -191,7 +199,7 @@ private:
   Entry* head_[65] = {};
   Entry* begin_[65] = {};
   std::vector<Entry*> chunks_[65];
-  std::vector<std::unique_ptr<Entry[]>> owned_; // every chunk
+  std::vector<std::unique_ptr<Entry[]>> owned_; // every chunk, in slabs of kSlab
   std::vector<Entry*> free_;                    // the chunks not in a bucket
   std::uint64_t used_ = 0; // bit b > 0: bucket b is not empty (bit 0 may stay set)
   std::uint64_t last_ = 0;

@@ -272,6 +272,31 @@ TEST(RadixHeap, PopsInTheOrderOfOneVectorPerBucket)
   }
 }
 
+TEST(RadixHeap, BucketsOfWholeChunks)
+{
+  // Equal keys filling whole chunks of 64 (the bucket's last chunk full: its end may be
+  // the start of its first chunk in memory, which must not read as an empty bucket),
+  // straight into bucket 0 or through a refill, against the reference.
+  for (int n : {64, 128, 192, 256, 65, 127}) {
+    for (bool through_refill : {false, true}) {
+      RadixHeap heap;
+      VectorBucketHeap reference;
+      const double key = through_refill ? 1.0 : 0.0;
+      for (int i = 0; i < n; ++i) {
+        heap.push(key, i);
+        reference.push(key, i);
+      }
+      heap.push(2.0, n);
+      reference.push(2.0, n);
+      for (int i = 0; i <= n; ++i) {
+        ASSERT_FALSE(heap.empty()) << n;
+        ASSERT_EQ(heap.pop(), reference.pop()) << "n " << n << ", pop " << i;
+      }
+      EXPECT_TRUE(heap.empty());
+    }
+  }
+}
+
 TEST(RadixHeap, HoldsRoomForTheLargestQueueNotForEveryBucketsLargest)
 {
   // A Dijkstra-like sweep: a frontier of ~F keys just ahead of the last popped key,
@@ -296,7 +321,7 @@ TEST(RadixHeap, HoldsRoomForTheLargestQueueNotForEveryBucketsLargest)
     heap.push(k, top.second);
     reference.push(k, top.second);
   }
-  const std::size_t bound = F + 65 * 64;
+  const std::size_t bound = F + 65 * 64 + 8 * 64; // + a slab's worth of chunks
   EXPECT_GT(heap.capacity(), 0u);
   EXPECT_LE(heap.capacity(), bound);
   EXPECT_GT(reference.capacity(), 2 * bound) << "the workload does not show the vectors' growth";
