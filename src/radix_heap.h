@@ -31,9 +31,10 @@ namespace detail {
 class RadixHeap
 {
 public:
+  // Not copied or moved: the buckets' pointers point into the chunks it owns.
   RadixHeap() = default;
-  RadixHeap(RadixHeap&&) = default;
-  RadixHeap& operator=(RadixHeap&&) = default;
+  RadixHeap(const RadixHeap&) = delete;
+  RadixHeap& operator=(const RadixHeap&) = delete;
 
   void
   clear()
