@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cstring>
 #include <cstdio>
@@ -61,6 +62,8 @@ constexpr std::size_t kSparseSample = 16;
  *  cocycle representatives while they have more classes than this (on fewer, the
  *  corridors and far cuts of the trees' own cuts pay more than a thinner support). */
 constexpr int kLabelledMinClasses = 8;
+/** Loops' trees (distinct roots) from which the tracing runs on the workers. */
+constexpr std::size_t kTraceParallelGroups = 32;
 
 double
 msSince(std::chrono::steady_clock::time_point t0)
@@ -2222,53 +2225,102 @@ computeShortestBasis(const LoopComplex& c,
       std::vector<int> tree_roots;
       int next_root = 0;
       std::size_t folded = 0; // roots whose plain trees are in mind
+      // The farthest-point chain (each root needs the plain trees of those before it)
+      // runs on this thread and hands each root on as soon as it is chosen; the trees
+      // with classes run on the workers meanwhile, this one joining them when the
+      // chain is done (before, the chain ran first: 125 of the 480 ms the six trees
+      // took on the 300k-point mug at 4 x). Each tree writes only its own slots, merged
+      // in root order, so nothing depends on the workers.
       auto addTrees = [&](int upto) {
-        std::vector<int> fresh;
-        while (static_cast<int>(tree_roots.size()) < upto) {
-          if (!tree_roots.empty()) {
-            // The farthest vertex from the roots so far (their plain trees folded in
-            // only now, when another root is wanted). Each root's tree only grows over
-            // the vertices it brings closer (its Voronoi cell), so the k-th costs about
-            // 1/k of a full tree; mind is the same as with full trees.
-            for (std::size_t i = folded; i < tree_roots.size(); ++i) {
-              ts.run(tree_roots[i], kInf, nullptr, nullptr, nullptr, nullptr, i == 0 ? nullptr : mind.data());
-              for (int x : ts.settledOrder())
-                mind[static_cast<std::size_t>(x)] = std::min(mind[static_cast<std::size_t>(x)], ts.dist(x));
-            }
-            folded = tree_roots.size();
-            next_root = -1;
-            double fd = 0;
-            for (int x = 0; x < nc; ++x)
-              if (mind[static_cast<std::size_t>(x)] > fd) {
-                fd = mind[static_cast<std::size_t>(x)];
-                next_root = x;
-              }
-            if (next_root < 0)
-              break;
-          }
-          tree_roots.push_back(next_root);
-          fresh.push_back(next_root);
-        }
-        if (fresh.empty())
+        if (static_cast<int>(tree_roots.size()) >= upto)
           return;
-        if (debug)
-          std::fprintf(stderr, "  farthest-point roots chosen, search so far %.1f ms\n", msSince(t1));
+        const std::size_t want = static_cast<std::size_t>(upto) - tree_roots.size();
         const std::size_t base = P.size();
-        P.resize(base + fresh.size(), std::vector<Word>(static_cast<std::size_t>(nc) * Wq));
-        std::vector<CandidatePool> tpools(fresh.size(), CandidatePool(Wq));
-        std::vector<std::size_t> st(fresh.size(), 0), cn(fresh.size(), 0);
-        runSlices(static_cast<std::size_t>(parallel ? workers : 1), fresh.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
-          std::unique_ptr<TreeSearch> own;
-          if (t > 0)
-            own = std::make_unique<TreeSearch>(comp, heapOf(t));
-          TreeSearch& tt = t == 0 ? ts : *own;
-          for (std::size_t i = b; i < e; ++i) {
+        std::vector<int> fresh(want, -1);
+        std::vector<CandidatePool> tpools(want, CandidatePool(Wq));
+        std::vector<std::size_t> st(want, 0), cn(want, 0);
+        P.resize(base + want);
+        std::mutex mu;
+        std::condition_variable cv;
+        std::size_t published = 0, taken = 0;
+        bool chain_done = false;
+        auto chain = [&] {
+          struct Done // (also when the chain throws: no worker waits for ever)
+          {
+            std::mutex& mu;
+            std::condition_variable& cv;
+            bool& done;
+            ~Done()
+            {
+              {
+                std::lock_guard<std::mutex> lock(mu);
+                done = true;
+              }
+              cv.notify_all();
+            }
+          } done{mu, cv, chain_done};
+          while (static_cast<int>(tree_roots.size()) < upto) {
+            if (!tree_roots.empty()) {
+              // The farthest vertex from the roots so far (their plain trees folded in
+              // only now, when another root is wanted). Each root's tree only grows over
+              // the vertices it brings closer (its Voronoi cell), so the k-th costs about
+              // 1/k of a full tree; mind is the same as with full trees.
+              for (std::size_t i = folded; i < tree_roots.size(); ++i) {
+                ts.run(tree_roots[i], kInf, nullptr, nullptr, nullptr, nullptr, i == 0 ? nullptr : mind.data());
+                for (int x : ts.settledOrder())
+                  mind[static_cast<std::size_t>(x)] = std::min(mind[static_cast<std::size_t>(x)], ts.dist(x));
+              }
+              folded = tree_roots.size();
+              next_root = -1;
+              double fd = 0;
+              for (int x = 0; x < nc; ++x)
+                if (mind[static_cast<std::size_t>(x)] > fd) {
+                  fd = mind[static_cast<std::size_t>(x)];
+                  next_root = x;
+                }
+              if (next_root < 0)
+                break;
+            }
+            tree_roots.push_back(next_root);
+            {
+              std::lock_guard<std::mutex> lock(mu);
+              fresh[published++] = next_root;
+            }
+            cv.notify_one();
+          }
+          if (debug)
+            std::fprintf(stderr, "  farthest-point roots chosen, search so far %.1f ms\n", msSince(t1));
+        };
+        auto consume = [&](TreeSearch& tt) {
+          while (true) {
+            std::size_t i;
+            {
+              std::unique_lock<std::mutex> lock(mu);
+              cv.wait(lock, [&] { return taken < published || chain_done; });
+              if (taken >= published)
+                return;
+              i = taken++;
+            }
+            P[base + i].assign(static_cast<std::size_t>(nc) * Wq, Word(0));
             st[i] = tt.run(fresh[i], kInf, &tpools[i], nullptr, &cn[i]);
             for (int x = 0; x < nc; ++x)
               std::memcpy(&P[base + i][static_cast<std::size_t>(x) * Wq], tt.classOf(x), Wq * sizeof(Word));
           }
+        };
+        const std::size_t tw = parallel ? std::min(static_cast<std::size_t>(workers), want) : 1;
+        detail::runWorkers(tw, [&](std::size_t t) {
+          if (t == 0) {
+            chain();
+            consume(ts);
+          }
+          else {
+            TreeSearch own(comp, heapOf(t));
+            consume(own);
+          }
         });
-        for (std::size_t i = 0; i < fresh.size(); ++i) {
+        const std::size_t made = published;
+        P.resize(base + made);
+        for (std::size_t i = 0; i < made; ++i) {
           tpools[i].forEach([&](const Word* key, const Candidate& cd) { pool.offer(key, cd); });
           out.stats.settled_vertices += st[i];
           out.stats.candidates += cn[i];
@@ -3088,7 +3140,6 @@ computeShortestBasis(const LoopComplex& c,
     if (debug)
       std::fprintf(stderr, "  before tracing: search so far %.1f ms\n", msSince(t1));
     std::vector<std::size_t> by_root(basis.size());
-    std::vector<int> ends;
     std::iota(by_root.begin(), by_root.end(), std::size_t(0));
     // A candidate found with a root exclusion is traced in the same graph (without
     // the roots its search left out), whose tree it closes: the loops go by context,
@@ -3115,32 +3166,66 @@ computeShortestBasis(const LoopComplex& c,
       }
       tr_context = context;
     };
+    // The loops' groups (one per root and context), traced on the workers: within a
+    // context the groups share only read-only state (the exclusion arrays); the loops
+    // keep their places, so the output does not depend on the workers.
+    struct TraceGroup
+    {
+      std::size_t begin, end; // range of by_root
+      double reach;
+    };
+    std::vector<TraceGroup> groups;
     for (std::size_t i = 0; i < by_root.size();) {
       std::size_t j = i;
       double reach = 0;
-      ends.clear();
-      const int root_i = basis[by_root[i]].first.root;
-      const int context_i = basis[by_root[i]].first.context;
-      setContext(context_i);
-      if (context_i >= 0)
-        ts.exclude(tr_rank.data(), tr_radius.data(), tr_rank[static_cast<std::size_t>(root_i)],
-                   tr_radius[static_cast<std::size_t>(root_i)]);
-      while (j < by_root.size() && basis[by_root[j]].first.root == root_i &&
-             basis[by_root[j]].first.context == context_i) {
-        const Candidate& cd = basis[by_root[j++]].first;
-        reach = std::max(reach, cd.weight);
-        ends.push_back(cd.u);
-        ends.push_back(cd.v);
-      }
-      // (Only until the loops' ends are settled: most trees stop well inside that reach.)
-      trace_settled += ts.runUntil(root_i, reach / 2 + longest_edge, ends);
-      ts.exclude(nullptr, nullptr, 0, 0.0);
-      for (; i < j; ++i) {
-        ShortLoop loop = traceCandidate(c, comp, ts, basis[by_root[i]].first);
-        loop.component = k;
-        out.loops.push_back(std::move(loop));
-      }
+      const Candidate& ci = basis[by_root[i]].first;
+      while (j < by_root.size() && basis[by_root[j]].first.root == ci.root &&
+             basis[by_root[j]].first.context == ci.context)
+        reach = std::max(reach, basis[by_root[j++]].first.weight);
+      groups.push_back({i, j, reach});
+      i = j;
     }
+    // (Below kTraceParallelGroups the second worker's tree costs more than it saves.)
+    const std::size_t trace_workers = parallel && groups.size() >= kTraceParallelGroups ? static_cast<std::size_t>(workers) : 1;
+    std::vector<std::unique_ptr<TreeSearch>> tracers;
+    for (std::size_t t = 1; t < trace_workers; ++t)
+      tracers.push_back(std::make_unique<TreeSearch>(comp, heapOf(t)));
+    std::vector<ShortLoop> traced(by_root.size());
+    std::vector<std::size_t> trace_settled_t(trace_workers, 0);
+    std::vector<std::vector<int>> ends_t(trace_workers);
+    for (std::size_t g0 = 0, g1 = 0; g0 < groups.size(); g0 = g1) {
+      const int context = basis[by_root[groups[g0].begin]].first.context;
+      g1 = g0;
+      while (g1 < groups.size() && basis[by_root[groups[g1].begin]].first.context == context)
+        ++g1;
+      setContext(context);
+      runDynamic(trace_workers, g1 - g0, [&](std::size_t t, std::size_t q) {
+        TreeSearch& tt = t == 0 ? ts : *tracers[t - 1];
+        const TraceGroup& gr = groups[g0 + q];
+        const int root = basis[by_root[gr.begin]].first.root;
+        std::vector<int>& ends = ends_t[t];
+        ends.clear();
+        for (std::size_t i = gr.begin; i < gr.end; ++i) {
+          ends.push_back(basis[by_root[i]].first.u);
+          ends.push_back(basis[by_root[i]].first.v);
+        }
+        if (context >= 0)
+          tt.exclude(tr_rank.data(), tr_radius.data(), tr_rank[static_cast<std::size_t>(root)],
+                     tr_radius[static_cast<std::size_t>(root)]);
+        // (Only until the loops' ends are settled: most trees stop well inside that reach.)
+        trace_settled_t[t] += tt.runUntil(root, gr.reach / 2 + longest_edge, ends);
+        tt.exclude(nullptr, nullptr, 0, 0.0);
+        for (std::size_t i = gr.begin; i < gr.end; ++i) {
+          traced[i] = traceCandidate(c, comp, tt, basis[by_root[i]].first);
+          traced[i].component = k;
+        }
+      });
+    }
+    tracers.clear();
+    for (std::size_t s : trace_settled_t)
+      trace_settled += s;
+    for (ShortLoop& loop : traced)
+      out.loops.push_back(std::move(loop));
     if (debug)
       std::fprintf(stderr, "  loops traced (%zu settled): search so far %.1f ms\n", trace_settled, msSince(t1));
     for (int v : comp.vertices)
