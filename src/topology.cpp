@@ -1072,17 +1072,24 @@ private:
 };
 
 /** The next level's radius after one of radius \a rho whose first uncertified loop
- *  weighs \a w_next (an upper bound), \a L the longest loop's upper bound. With many
- *  classes left, at least doubling keeps the levels few. With a few left (\a few_left),
- *  w_next / 2 (which certifies that loop at least) when that is within 6 rho, else
- *  4 rho: w_next may be a poor upper bound (a long candidate of a class whose shortest
- *  loop is small), and a level's cost grows with its radius, while a small-radius level
- *  is cheap (the far-cut bound skips the long classes' roots). */
+ *  weighs \a w_next (an upper bound), \a L the longest loop's upper bound, with \a left
+ *  classes still uncertified. With many left (over 16), at least doubling keeps the
+ *  levels few. With a few left, w_next / 2 (which certifies that loop at least) when
+ *  that is within 6 rho, else 4 rho: w_next may be a poor upper bound (a long candidate
+ *  of a class whose shortest loop is small), and a level's cost grows with its radius,
+ *  while a small-radius level is cheap (the far-cut bound skips the long classes'
+ *  roots). While more than kTrackedBits are left (the next level then has no corridors
+ *  or per-class bounds), at most 2 rho: such a level certifies the classes whose
+ *  shorter loops it finds, so that the one after it, at the larger radius, may have
+ *  few enough for corridors (300k-point mug at 4 x: 13 classes left, w_next / 2 =
+ *  3.1 rho; 26.3 M -> 24.3 M settled vertices; no other bench row changes). */
 double
-nextLevelRadius(double rho, double w_next, double L, bool few_left)
+nextLevelRadius(double rho, double w_next, double L, int left)
 {
-  return std::min(L / 2, few_left ? (w_next / 2 <= 6.0 * rho ? w_next / 2 : 4.0 * rho)
-                                  : std::max(w_next / 2, 2.0 * rho));
+  if (left > 16)
+    return std::min(L / 2, std::max(w_next / 2, 2.0 * rho));
+  const double r = w_next / 2 <= 6.0 * rho ? w_next / 2 : 4.0 * rho;
+  return std::min(L / 2, left > kTrackedBits ? std::min(r, 2.0 * rho) : r);
 }
 
 /** Greedy vertex cover of \a edges: repeatedly takes the vertex with most uncovered
@@ -2691,7 +2698,7 @@ computeShortestBasis(const LoopComplex& c,
         if (far_reuse)
           far_radius = far_cache_radius;
         else if (per_class && !basis.empty() && basis.front().first.weight > 2 * far_needed) {
-          const double next_rho = nextLevelRadius(rho, basis.front().first.weight, L, true);
+          const double next_rho = nextLevelRadius(rho, basis.front().first.weight, L, gq);
           far_radius = std::max(far_needed, next_rho * (1 + slack));
         }
         if (!far_reuse) {
@@ -3095,8 +3102,7 @@ computeShortestBasis(const LoopComplex& c,
         while (next < basis.size() && basis[next].first.weight <= certified_length)
           ++next;
         const double w_next = next < basis.size() ? basis[next].first.weight : L;
-        const bool few_left = gq - static_cast<int>(next) <= 16;
-        rho = nextLevelRadius(rho, w_next, L, few_left);
+        rho = nextLevelRadius(rho, w_next, L, gq - static_cast<int>(next));
         if (next == 0)
           continue;
         for (std::size_t i = 0; i < next; ++i)
