@@ -2899,6 +2899,13 @@ computeShortestBasis(const LoopComplex& c,
         for (std::size_t b0 = 0, b1 = 0; b0 < roots.size(); b0 = b1) {
           b1 = std::min(roots.size(), b0 + root_block);
           block.clear();
+          // The class caps of this block, c_j capped at the radius (see below).
+          class_cap.assign(static_cast<std::size_t>(gq), radius);
+          if (class_caps_on) {
+            const std::vector<double> ec = expansionCaps(basis, gq, Wq);
+            for (std::size_t j = 0; j < ec.size(); ++j)
+              class_cap[j] = std::min(radius, ec[j]);
+          }
           for (std::size_t i = b0; i < b1; ++i) {
             const int r = roots[i];
             if (lower[static_cast<std::size_t>(r)] > 2 * radius)
@@ -2907,13 +2914,15 @@ computeShortestBasis(const LoopComplex& c,
               ++out.stats.far_skipped_roots;
             else if (per_class) {
               // Needed only if some class j of r may still have a walk through r of
-              // length <= 2 radius: neither its far-cut bound nor its lower bound rules
-              // that out.
+              // length <= 2 min(radius, c_j): neither its far-cut bound nor its lower
+              // bound rules that out. (By the class caps' argument below, a loop this
+              // level must certify has a class j with |C| <= 2 min(radius, c_j) and
+              // bit j, and crosses the support of j at a root standing for j.)
               const std::size_t s0 = static_cast<std::size_t>(root_slot[static_cast<std::size_t>(r)]) * static_cast<std::size_t>(gq);
               bool needed = false;
               for (Word bits = J[static_cast<std::size_t>(r)]; bits && !needed; bits &= bits - 1) {
                 const std::size_t j = static_cast<std::size_t>(__builtin_ctzll(bits));
-                needed = std::max(far_cls[s0 + j], low_cls[s0 + j]) <= 2 * radius;
+                needed = std::max(far_cls[s0 + j], low_cls[s0 + j]) <= 2 * class_cap[j];
               }
               if (needed)
                 block.push_back(r);
@@ -2925,7 +2934,7 @@ computeShortestBasis(const LoopComplex& c,
           }
           if (block.empty())
             continue;
-          // Class caps (levels without per-class bounds). A loop C of a shortest basis
+          // Class caps. A loop C of a shortest basis
           // is independent of every cycle lighter than it (else swapping it for one
           // of them would give a lighter basis). Expand each unit vector e_j in the
           // current greedy basis B and let c_j be half the weight of the heaviest loop
@@ -2933,26 +2942,36 @@ computeShortestBasis(const LoopComplex& c,
           // cycles lighter than C, so C pairs to 1 with some class j whose c_j is at
           // least |C| / 2, and C crosses the support of j at a root standing for j. A
           // root standing for the classes J needs a radius of max over J of
-          // min(radius, c_j) only.
+          // min(radius, c_j) only. (With per-class bounds, J is J(r) of the corridors;
+          // the corridor of a capped root narrows with its radius. On the 300k-point
+          // mug at 4 x, once the last level's search found a loop of one class at 0.110
+          // against its radius 0.0637, the roots standing only for that class needed
+          // 0.055: their corridors, about 0.113-0.12 long loops, all but vanished.)
           block_cap.assign(block.size(), kInf);
-          if (!per_class && class_caps_on) {
-            class_cap.assign(static_cast<std::size_t>(gq), radius);
-            const std::vector<double> ec = expansionCaps(basis, gq, Wq);
-            for (std::size_t j = 0; j < ec.size(); ++j)
-              class_cap[j] = std::min(radius, ec[j]);
+          if (class_caps_on) {
             for (std::size_t i = 0; i < block.size(); ++i) {
-              const int row = root_class_row[static_cast<std::size_t>(block[i])];
-              if (row < 0)
+              const Word* classes = nullptr;
+              if (per_class)
+                classes = &J[static_cast<std::size_t>(block[i]) * Wq];
+              else {
+                const int row = root_class_row[static_cast<std::size_t>(block[i])];
+                if (row >= 0)
+                  classes = &root_classes[static_cast<std::size_t>(row) * Wq];
+              }
+              if (!classes)
                 continue;
               double cap = 0.0;
               bool any = false;
               for (std::size_t w = 0; w < Wq; ++w)
-                for (Word bits = root_classes[static_cast<std::size_t>(row) * Wq + w]; bits; bits &= bits - 1) {
+                for (Word bits = classes[w]; bits; bits &= bits - 1) {
                   cap = std::max(cap, class_cap[w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))]);
                   any = true;
                 }
-              if (any && cap < radius) {
-                block_cap[i] = cap;
+              // (With the slack, a capped tree grows as far past its cap as the
+              // others past the radius: its walks then bound its neighbours'.)
+              const double grown = per_class && slack_on ? cap * (1 + slack) : cap;
+              if (any && cap < radius && grown < radius * (1 + (per_class && slack_on ? slack : 0.0))) {
+                block_cap[i] = grown;
                 ++out.stats.capped_roots;
               }
             }
@@ -3007,18 +3026,21 @@ computeShortestBasis(const LoopComplex& c,
             blocked_t[t] += tt.blocked();
             if (per_class) {
               // Per class j of r: s_j = the shortest walk through r with bit j, or
-              // "> 2 search_radius" when there is none that short. A walk through q
+              // "> 2 reached" when there is none that short (reached: the radius the
+              // tree grew to, search_radius or the root's cap). A walk through q
               // with bit j and a detour to r and back is one through r, so q's are at
-              // least s_j - 2 d(r, q) long: > 2 block_radius for the roots q closer
-              // than (s_j - 2 block_radius) / 2 (settled in that order).
+              // least s_j - 2 d(r, q) long: > 2 c_j (capped at block_radius) for the
+              // roots q closer than (s_j - 2 c_j) / 2 (settled in that order). (A
+              // capped root's tree reached its cap, at least c_j for each class j of r.)
+              const double reached = std::min(search_radius, root_cap);
               bool useful = false;
               for (Word bits = J[static_cast<std::size_t>(r)]; bits; bits &= bits - 1) {
                 const int j = __builtin_ctzll(bits);
                 double sj = tt.bestWeightWithBit(j);
-                if (!(sj <= 2 * search_radius))
-                  sj = 2 * search_radius;
-                const double reach = (sj - 2 * block_radius) / 2;
-                useful |= reach > block_radius * slack / 4;
+                if (!(sj <= 2 * reached))
+                  sj = 2 * reached;
+                useful |= (sj - 2 * block_radius) / 2 > block_radius * slack / 4;
+                const double reach = (sj - 2 * class_cap[static_cast<std::size_t>(j)]) / 2;
                 if (!(reach > 0))
                   continue;
                 for (int q : tt.settledOrder()) {
