@@ -2246,7 +2246,10 @@ computeShortestBasis(const LoopComplex& c,
         std::vector<int> fresh(want, -1);
         std::vector<CandidatePool> tpools(want, CandidatePool(Wq));
         std::vector<std::size_t> st(want, 0), cn(want, 0);
-        P.resize(base + want);
+        // (Allocated here, as the calling thread's: a worker's allocations stay in its
+        // own malloc arena, whose freed blocks the later projections on this thread
+        // would not reuse: +60-70 B per point at 4k-50k.)
+        P.resize(base + want, std::vector<Word>(static_cast<std::size_t>(nc) * Wq));
         std::mutex mu;
         std::condition_variable cv;
         std::size_t published = 0, taken = 0;
@@ -2308,7 +2311,6 @@ computeShortestBasis(const LoopComplex& c,
                 return;
               i = taken++;
             }
-            P[base + i].assign(static_cast<std::size_t>(nc) * Wq, Word(0));
             st[i] = tt.run(fresh[i], kInf, &tpools[i], nullptr, &cn[i]);
             for (int x = 0; x < nc; ++x)
               std::memcpy(&P[base + i][static_cast<std::size_t>(x) * Wq], tt.classOf(x), Wq * sizeof(Word));
