@@ -64,6 +64,12 @@ constexpr std::size_t kSparseSample = 16;
 constexpr int kLabelledMinClasses = 8;
 /** Loops' trees (distinct roots) from which the tracing runs on the workers. */
 constexpr std::size_t kTraceParallelGroups = 32;
+/** Component size from which the tracing runs on the workers and the trees with classes
+ *  start while the farthest-point chain still runs: below, what the workers allocate
+ *  in their own malloc arenas (the tracing's second tree, 20 B per vertex, the loops,
+ *  the trees' candidate pools) costs more than the overlap saves (4k mug at 4 x: +20-70
+ *  B per point at the peak, for under 1 ms). */
+constexpr std::size_t kOverlapMinVertices = 32768;
 
 double
 msSince(std::chrono::steady_clock::time_point t0)
@@ -2317,9 +2323,13 @@ computeShortestBasis(const LoopComplex& c,
           }
         };
         const std::size_t tw = parallel ? std::min(static_cast<std::size_t>(workers), want) : 1;
+        const bool overlap = static_cast<std::size_t>(nc) >= kOverlapMinVertices;
+        if (!overlap || tw == 1)
+          chain(); // (then the workers take the trees in turns)
         detail::runWorkers(tw, [&](std::size_t t) {
           if (t == 0) {
-            chain();
+            if (overlap && tw > 1)
+              chain();
             consume(ts);
           }
           else {
@@ -3215,8 +3225,10 @@ computeShortestBasis(const LoopComplex& c,
       groups.push_back({i, j, reach});
       i = j;
     }
-    // (Below kTraceParallelGroups the second worker's tree costs more than it saves.)
-    const std::size_t trace_workers = parallel && groups.size() >= kTraceParallelGroups ? static_cast<std::size_t>(workers) : 1;
+    const std::size_t trace_workers =
+        parallel && groups.size() >= kTraceParallelGroups && static_cast<std::size_t>(nc) >= kOverlapMinVertices
+            ? static_cast<std::size_t>(workers)
+            : 1;
     std::vector<std::unique_ptr<TreeSearch>> tracers;
     for (std::size_t t = 1; t < trace_workers; ++t)
       tracers.push_back(std::make_unique<TreeSearch>(comp, heapOf(t)));
