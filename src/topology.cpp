@@ -64,12 +64,6 @@ constexpr std::size_t kSparseSample = 16;
 constexpr int kLabelledMinClasses = 8;
 /** Loops' trees (distinct roots) from which the tracing runs on the workers. */
 constexpr std::size_t kTraceParallelGroups = 32;
-/** Component size from which the tracing runs on the workers and the trees with classes
- *  start while the farthest-point chain still runs: below, what the workers allocate
- *  in their own malloc arenas (the tracing's second tree, 20 B per vertex, the loops,
- *  the trees' candidate pools) costs more than the overlap saves (4k mug at 4 x: +20-70
- *  B per point at the peak, for under 1 ms). */
-constexpr std::size_t kOverlapMinVertices = 32768;
 
 double
 msSince(std::chrono::steady_clock::time_point t0)
@@ -2323,7 +2317,7 @@ computeShortestBasis(const LoopComplex& c,
           }
         };
         const std::size_t tw = parallel ? std::min(static_cast<std::size_t>(workers), want) : 1;
-        const bool overlap = static_cast<std::size_t>(nc) >= kOverlapMinVertices;
+        const bool overlap = static_cast<std::size_t>(nc) >= options.overlap_min_vertices;
         if (!overlap || tw == 1)
           chain(); // (then the workers take the trees in turns)
         detail::runWorkers(tw, [&](std::size_t t) {
@@ -3226,7 +3220,7 @@ computeShortestBasis(const LoopComplex& c,
       i = j;
     }
     const std::size_t trace_workers =
-        parallel && groups.size() >= kTraceParallelGroups && static_cast<std::size_t>(nc) >= kOverlapMinVertices
+        parallel && groups.size() >= kTraceParallelGroups && static_cast<std::size_t>(nc) >= options.overlap_min_vertices
             ? static_cast<std::size_t>(workers)
             : 1;
     std::vector<std::unique_ptr<TreeSearch>> tracers;

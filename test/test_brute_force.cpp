@@ -878,6 +878,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     if (uniformInt(*rng, 0, 1) == 1) {
       o2.threads = uniformInt(*rng, 1, 4);
       o2.parallel_min_vertices = 0;
+      o2.overlap_min_vertices = 0;
     }
     // Half of the time with the roots' class caps off (on in the main run above).
     if (uniformInt(*rng, 0, 1) == 1)

@@ -287,6 +287,7 @@ expectPlainBasisForEveryWorkerCount(const LoopComplex& k, const ShortestBasisRes
     ShortestBasisOptions o;
     o.threads = threads;
     o.parallel_min_vertices = 0;
+    o.overlap_min_vertices = 0; // the tracing and the trees' overlap on the workers too
     ShortestBasisResult r;
     computeShortestBasis(k, o, r);
     stats.push_back(r.stats);

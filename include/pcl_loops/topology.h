@@ -99,6 +99,12 @@ struct ShortestBasisOptions
   /** \brief Components with fewer vertices run on the calling thread only (their
    *  levels are too short to share). Does not change the result. */
   std::size_t parallel_min_vertices = 2048;
+  /** \brief Components with at least this many vertices (and workers) trace their loops
+   *  on the workers and start the trees with classes while the farthest-point chain
+   *  still picks their roots; below, what the workers allocate in their own malloc
+   *  arenas costs more peak memory (20-70 B per point at 4k points) than the overlap
+   *  saves time. Does not change the result. */
+  std::size_t overlap_min_vertices = 32768;
   /** \brief A first sparse level with at least this many roots is probed first from
    *  every 16th of them, and skipped when the probe shows that it would certify few of
    *  the component's classes (the next level, at twice its radius, certifies them).
