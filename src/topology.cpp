@@ -2317,12 +2317,12 @@ computeShortestBasis(const LoopComplex& c,
           }
         };
         const std::size_t tw = parallel ? std::min(static_cast<std::size_t>(workers), want) : 1;
-        const bool overlap = static_cast<std::size_t>(nc) >= options.overlap_min_vertices;
-        if (!overlap || tw == 1)
+        const bool overlap = tw > 1 && static_cast<std::size_t>(nc) >= options.overlap_min_vertices;
+        if (!overlap)
           chain(); // (then the workers take the trees in turns)
         detail::runWorkers(tw, [&](std::size_t t) {
           if (t == 0) {
-            if (overlap && tw > 1)
+            if (overlap)
               chain();
             consume(ts);
           }
@@ -2905,13 +2905,19 @@ computeShortestBasis(const LoopComplex& c,
         for (std::size_t b0 = 0, b1 = 0; b0 < roots.size(); b0 = b1) {
           b1 = std::min(roots.size(), b0 + root_block);
           block.clear();
-          // The class caps of this block, c_j capped at the radius (see below).
-          class_cap.assign(static_cast<std::size_t>(gq), radius);
-          if (class_caps_on) {
-            const std::vector<double> ec = expansionCaps(basis, gq, Wq);
-            for (std::size_t j = 0; j < ec.size(); ++j)
-              class_cap[j] = std::min(radius, ec[j]);
-          }
+          // The class caps of this block, c_j capped at the radius (see below): before
+          // the roots are chosen on levels with per-class bounds (which need them for
+          // that), else only for a block with roots.
+          auto setClassCaps = [&] {
+            class_cap.assign(static_cast<std::size_t>(gq), radius);
+            if (class_caps_on) {
+              const std::vector<double> ec = expansionCaps(basis, gq, Wq);
+              for (std::size_t j = 0; j < ec.size(); ++j)
+                class_cap[j] = std::min(radius, ec[j]);
+            }
+          };
+          if (per_class)
+            setClassCaps();
           for (std::size_t i = b0; i < b1; ++i) {
             const int r = roots[i];
             if (lower[static_cast<std::size_t>(r)] > 2 * radius)
@@ -2940,6 +2946,8 @@ computeShortestBasis(const LoopComplex& c,
           }
           if (block.empty())
             continue;
+          if (!per_class)
+            setClassCaps();
           // Class caps. A loop C of a shortest basis
           // is independent of every cycle lighter than it (else swapping it for one
           // of them would give a lighter basis). Expand each unit vector e_j in the
@@ -2975,9 +2983,8 @@ computeShortestBasis(const LoopComplex& c,
                 }
               // (With the slack, a capped tree grows as far past its cap as the
               // others past the radius: its walks then bound its neighbours'.)
-              const double grown = per_class && slack_on ? cap * (1 + slack) : cap;
-              if (any && cap < radius && grown < radius * (1 + (per_class && slack_on ? slack : 0.0))) {
-                block_cap[i] = grown;
+              if (any && cap < radius) {
+                block_cap[i] = per_class && slack_on ? cap * (1 + slack) : cap;
                 ++out.stats.capped_roots;
               }
             }
