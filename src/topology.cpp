@@ -667,6 +667,12 @@ struct PrunePotential
   };
   std::vector<Group> groups;
   std::vector<double> at_root; // D_j^t(r)
+  void
+  prefetch(int x) const
+  {
+    for (const Group& g : groups)
+      __builtin_prefetch(g.values + static_cast<std::size_t>(x) * g.stride);
+  }
   double
   operator()(int x) const
   {
@@ -772,6 +778,15 @@ public:
       else
         std::fill(pv, pv + W, Word(0));
       const double dv = dist_[vs];
+      // What the loop below reads of the neighbours, asked for first (their loads
+      // then overlap instead of waiting one after the other).
+      for (int i = c_.offsets[vs]; i < c_.offsets[vs + 1]; ++i) {
+        const std::size_t ws = static_cast<std::size_t>(c_.arcs[static_cast<std::size_t>(i)].to);
+        __builtin_prefetch(&slot_[ws]);
+        __builtin_prefetch(&dist_[ws]);
+        if (prune)
+          prune->prefetch(static_cast<int>(ws));
+      }
       for (int i = c_.offsets[vs]; i < c_.offsets[vs + 1]; ++i) {
         const int w = c_.arcs[static_cast<std::size_t>(i)].to;
         const std::size_t ws = static_cast<std::size_t>(w);
@@ -829,6 +844,8 @@ public:
         parent_[ws] = v;
         parent_edge_[ws] = e;
         heap_.push(nd, w);
+        // Its arcs are read when it is settled, often soon (it joins the wave front).
+        __builtin_prefetch(&c_.arcs[static_cast<std::size_t>(c_.offsets[ws])]);
       }
     }
     return settled;
@@ -1047,6 +1064,7 @@ public:
           touched_.push_back(static_cast<int>(ws));
         dist_[ws] = nd;
         heap_.push(nd, static_cast<int>(ws));
+        __builtin_prefetch(&c_.arcs[static_cast<std::size_t>(c_.offsets[ws])]);
       }
     }
     if (targets)
@@ -1608,6 +1626,8 @@ public:
         parent_[ws] = v;
         parent_edge_[ws] = e;
         heap_.push(nd, w);
+        // Its arcs are read when it is settled, often soon (it joins the wave front).
+        __builtin_prefetch(&c_.arcs[static_cast<std::size_t>(c_.offsets[ws])]);
       }
     }
     return settled;
@@ -3106,6 +3126,9 @@ computeShortestBasis(const LoopComplex& c,
             // (fewer waits for a block's slowest root).
             slack_on = false;
             root_block = kRootBlock;
+            // The rest in space order (local ids follow space): neighbouring roots'
+            // trees overlap, so what one brings into the caches the next reads.
+            std::sort(roots.begin() + static_cast<std::ptrdiff_t>(b1), roots.end());
           }
           basis = greedyBasis(pool, Wq, gq);
           L = basis.back().first.weight;
