@@ -28,7 +28,7 @@ namespace detail {
  *  once on the 4k mug at 8 x.) The entries keep the order they had with one vector per
  *  bucket: appended at a bucket's end, bucket 0 taken from its end, the others read
  *  first to last. */
-class RadixHeap
+class alignas(64) RadixHeap
 {
 public:
   // Not copied or moved: the buckets' pointers point into the chunks it owns.

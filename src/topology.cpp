@@ -34,6 +34,17 @@ namespace {
 
 using Word = std::uint64_t;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/** A worker's own value, on cache lines of its own: values of two workers side by side
+ *  share a line, and every write by one then stalls the other's reads of it. (The
+ *  searches' objects are aligned the same way: the main thread's, on its stack, had
+ *  shared lines with what the other workers read, depending on where the stack began:
+ *  the 300k-point torus at 8 x took 11.2-11.8 s instead of 8.4-8.6 s in its loop stage
+ *  whenever the bench was given one more argument.) */
+template <class T>
+struct alignas(64) PerWorker
+{
+  T v{};
+};
 /** Roots per block of a certification level (see computeShortestBasis). */
 constexpr std::size_t kRootBlock = 64;
 /** Shortest-path trees whose cocycle representatives the levels choose from. */
@@ -495,7 +506,7 @@ struct ExclusionEntry
 using ExclusionContext = std::vector<ExclusionEntry>;
 
 /** Open-addressing map: class (W words, non-zero) -> shortest candidate. */
-class CandidatePool
+class alignas(64) CandidatePool
 {
 public:
   explicit CandidatePool(std::size_t words) : w_(words) { rehash(64); }
@@ -655,7 +666,7 @@ using detail::RadixHeap;
  *  needs r for: min over the classes j that r stands for of
  *  max over far representatives t of D_j^t(x) + D_j^t(r), where D_j^t = distance to the
  *  ends of that representative's support of bit j (a walk with bit j meets it). */
-struct PrunePotential
+struct alignas(64) PrunePotential
 {
   // One group per class j: D_j^t for its far representatives t interleaved per vertex
   // (stride values at x * stride, one cache line where separate arrays took one each).
@@ -690,7 +701,7 @@ struct PrunePotential
 };
 
 /** Radius-limited Dijkstra with accumulated classes, reusable across roots. */
-class TreeSearch
+class alignas(64) TreeSearch
 {
 public:
   /** \a heap: a priority queue shared with the other searches of the same worker
@@ -1012,7 +1023,7 @@ private:
 };
 
 /** Distances from a vertex set, up to a radius (kInf beyond it). */
-class MultiSourceSearch
+class alignas(64) MultiSourceSearch
 {
 public:
   /** \a heap: as for TreeSearch. */
@@ -1422,7 +1433,7 @@ traceCandidate(const LoopComplex& c, const Component& comp, TreeSearch& ts, cons
 
 
 /** Sparse pool: class (increasing id list, non-empty) -> shortest candidate. */
-class SparsePool
+class alignas(64) SparsePool
 {
 public:
   SparsePool() { table_.assign(64, Entry()); }
@@ -1503,7 +1514,7 @@ private:
 };
 
 /** Radius-limited Dijkstra whose tree classes are sparse id lists (for wide classes). */
-class SparseTreeSearch
+class alignas(64) SparseTreeSearch
 {
 public:
   explicit SparseTreeSearch(const Component& comp)
@@ -2064,11 +2075,12 @@ computeShortestBasis(const LoopComplex& c,
         // 2 rho from its own roots, whatever the levels before it certified.
         std::vector<SparsePool> ppools(static_cast<std::size_t>(nthreads));
         const std::size_t ns = sroots.size() / kSparseSample;
-        std::vector<std::size_t> pset(static_cast<std::size_t>(nthreads), 0), pcand(static_cast<std::size_t>(nthreads), 0);
+        std::vector<std::size_t> pset(static_cast<std::size_t>(nthreads), 0);
+        std::vector<PerWorker<std::size_t>> pcand(static_cast<std::size_t>(nthreads));
         runSlices(static_cast<std::size_t>(nthreads), ns, [&](std::size_t t, std::size_t b, std::size_t e) {
           SparseTreeSearch sts(comp);
           for (std::size_t i = b; i < e; ++i)
-            pset[t] += sts.run(sroots[i * kSparseSample], rho_s, ppools[t], &pcand[t]);
+            pset[t] += sts.run(sroots[i * kSparseSample], rho_s, ppools[t], &pcand[t].v);
         });
         std::vector<std::vector<int>> keys;
         for (const SparsePool& pp : ppools)
@@ -2085,7 +2097,7 @@ computeShortestBasis(const LoopComplex& c,
           }
         for (std::size_t t = 0; t < pset.size(); ++t) {
           out.stats.settled_vertices += pset[t];
-          out.stats.candidates += pcand[t];
+          out.stats.candidates += pcand[t].v;
         }
         const bool skip = prank * kSparseSample < static_cast<std::size_t>(g);
         if (debug)
@@ -2118,12 +2130,13 @@ computeShortestBasis(const LoopComplex& c,
       }
       const int* rank_of = options.root_exclusion ? root_rank.data() : nullptr;
       std::vector<SparsePool> spools(static_cast<std::size_t>(nthreads));
-      std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
+      std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0);
+      std::vector<PerWorker<std::size_t>> cand_t(static_cast<std::size_t>(nthreads));
       std::vector<std::size_t> blocked_t(static_cast<std::size_t>(nthreads), 0);
       runSlices(static_cast<std::size_t>(nthreads), sroots.size(), [&](std::size_t t, std::size_t b, std::size_t e) {
         SparseTreeSearch sts(comp);
         for (std::size_t i = b; i < e; ++i) {
-          settled_t[t] += sts.run(sroots[i], rho_s, spools[t], &cand_t[t], rank_of, static_cast<int>(i), sparse_context);
+          settled_t[t] += sts.run(sroots[i], rho_s, spools[t], &cand_t[t].v, rank_of, static_cast<int>(i), sparse_context);
           blocked_t[t] += sts.blocked();
         }
       });
@@ -2134,7 +2147,7 @@ computeShortestBasis(const LoopComplex& c,
         spools[t].forEach([&](const int* ids, std::size_t n, const Candidate& cd) { spool.offer(ids, n, cd); });
       for (std::size_t t = 0; t < settled_t.size(); ++t) {
         out.stats.settled_vertices += settled_t[t];
-        out.stats.candidates += cand_t[t];
+        out.stats.candidates += cand_t[t].v;
       }
       out.stats.phase1_roots += sroots.size();
       struct Entry
@@ -2419,9 +2432,9 @@ computeShortestBasis(const LoopComplex& c,
       MultiSourceSearch ms(comp, &main_heap);
       std::vector<std::unique_ptr<MultiSourceSearch>> far_searches; // workers 1.. (lazily)
       std::vector<int> block;
-      std::vector<std::vector<int>> raised; // per worker: bounds raised in this block
+      std::vector<PerWorker<std::vector<int>>> raised; // per worker: bounds raised in this block
       std::vector<PrunePotential> pots;     // per worker: the corridor of its root
-      std::vector<std::vector<std::pair<std::size_t, double>>> cls_raised; // per worker: (root slot, class), bound
+      std::vector<PerWorker<std::vector<std::pair<std::size_t, double>>>> cls_raised; // per worker: (root slot, class), bound
       struct SupportEdge
       {
         int x, y;
@@ -3020,7 +3033,8 @@ computeShortestBasis(const LoopComplex& c,
           std::vector<std::size_t> useful_t(static_cast<std::size_t>(nthreads), 0);
           std::vector<std::size_t> blocked_t(static_cast<std::size_t>(nthreads), 0);
           pots.resize(static_cast<std::size_t>(nthreads));
-          std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0), cand_t(static_cast<std::size_t>(nthreads), 0);
+          std::vector<std::size_t> settled_t(static_cast<std::size_t>(nthreads), 0);
+          std::vector<PerWorker<std::size_t>> cand_t(static_cast<std::size_t>(nthreads));
           // Roots to the workers as they become free (their trees differ in size by
           // orders of magnitude); the pools keep the lightest candidate per class with
           // a fixed tie order and the bounds merge by maximum, so nothing depends on
@@ -3054,7 +3068,7 @@ computeShortestBasis(const LoopComplex& c,
             if (exclusion)
               tt.exclude(ex_rank.data(), ex_radius.data(), ex_rank[static_cast<std::size_t>(r)],
                          ex_radius[static_cast<std::size_t>(r)], level_context);
-            settled_t[t] += tt.run(r, root_cap, &lpools[t], &search_radius, &cand_t[t], use_pot ? &pot : nullptr);
+            settled_t[t] += tt.run(r, root_cap, &lpools[t], &search_radius, &cand_t[t].v, use_pot ? &pot : nullptr);
             tt.exclude(nullptr, nullptr, 0, 0.0);
             blocked_t[t] += tt.blocked();
             if (per_class) {
@@ -3086,7 +3100,7 @@ computeShortestBasis(const LoopComplex& c,
                   const std::size_t at = static_cast<std::size_t>(sq) * static_cast<std::size_t>(gq) + static_cast<std::size_t>(j);
                   const double lb = sj - 2 * dq;
                   if (lb > low_cls[at])
-                    cls_raised[t].emplace_back(at, lb);
+                    cls_raised[t].v.emplace_back(at, lb);
                 }
               }
               useful_t[t] += useful;
@@ -3099,24 +3113,24 @@ computeShortestBasis(const LoopComplex& c,
                 const double lb = sr - 2 * tt.dist(q);
                 if (lb > low[static_cast<std::size_t>(q)]) {
                   low[static_cast<std::size_t>(q)] = lb;
-                  raised[t].push_back(q);
+                  raised[t].v.push_back(q);
                 }
               }
           });
           for (std::size_t t = 0; t < lpools.size(); ++t) {
             lpools[t].forEach([&](const Word* key, const Candidate& cd) { pool.offer(key, cd); });
             out.stats.settled_vertices += settled_t[t];
-            out.stats.candidates += cand_t[t];
+            out.stats.candidates += cand_t[t].v;
             out.stats.excluding_roots += blocked_t[t];
           }
           for (std::size_t t = 0; t < raised.size(); ++t) {
             const std::vector<double>& low = t == 0 ? lower_next : helper_lower[t - 1];
-            for (int q : raised[t])
+            for (int q : raised[t].v)
               lower[static_cast<std::size_t>(q)] = std::max(lower[static_cast<std::size_t>(q)], low[static_cast<std::size_t>(q)]);
-            raised[t].clear();
-            for (const auto& up : cls_raised[t])
+            raised[t].v.clear();
+            for (const auto& up : cls_raised[t].v)
               low_cls[up.first] = std::max(low_cls[up.first], up.second);
-            cls_raised[t].clear();
+            cls_raised[t].v.clear();
             pc_useful += useful_t[t];
           }
           out.stats.phase2_roots += block.size();
