@@ -76,6 +76,10 @@ printHelp(std::ostream& out)
          "  --barcode FILE.png      write the barcode plot (H0 components, H1 bars, d)\n"
          "  --max-memory MB         refuse clouds whose complex would need more (default:\n"
          "                          3/4 of the available memory)\n"
+         "  --block-points N        triangulate clouds of more than N points in slabs of\n"
+         "                          about N (the same complex, the triangulation's memory\n"
+         "                          bounded by a slab's, several times slower; not with\n"
+         "                          auto d or persistence; default 0: one triangulation)\n"
          "  --min-loop-diameter X   drop loops whose diameter (largest vertex distance) is\n"
          "                          below X metres (default 0.03; the paper uses 0.09)\n"
          "  --sample N              sample N points on the surface of a mesh input\n"
@@ -190,7 +194,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   ArgParser args({"-d", "--d-factor", "--min-loop-diameter", "--sample", "--seed", "--roots", "--threads",
                   "--json", "--render", "--render-size", "--crop-box", "--voxel", "--sor",
                   "--hand", "--loop-point-step", "--render-hand", "--min-persistence", "--barcode",
-                  "--max-memory"},
+                  "--max-memory", "--block-points"},
                  {"--approximate", "--quiet", "--all-hands", "--no-grasps", "--view", "--auto-d",
                   "--persistence", "--no-timings", "-h", "--help"});
   std::string error;
@@ -250,6 +254,12 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
     return usage_error("--max-memory must be a number of MiB >= 1");
   if (!args.has("--max-memory"))
     max_memory_mb = defaultMemoryBudgetMiB();
+  double block_points = 0;
+  if (!args.number("--block-points", block_points, error))
+    return usage_error(error);
+  if (!(std::isfinite(block_points) && block_points >= 0 && block_points <= 2e9 &&
+        block_points == std::floor(block_points)))
+    return usage_error("--block-points must be a whole number of points >= 0");
   const std::string barcode_path = args.value("--barcode");
   if (args.has("--barcode") && (barcode_path.empty() || extensionOf(barcode_path) != ".png"))
     return usage_error("--barcode needs a file name ending in .png");
@@ -421,6 +431,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   refine.setAutoMaxEdgeLength(auto_d);
   refine.setComputePersistence(want_persistence);
   refine.setMemoryLimit(static_cast<std::size_t>(max_memory_mb * 1024.0 * 1024.0));
+  refine.setBlockPoints(static_cast<std::size_t>(block_points));
   auto complex = std::make_shared<LoopComplex>();
   const bool ok = refine.compute(*complex);
   const auto t3 = Clock::now();
@@ -650,6 +661,8 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
                   {"duplicate_points_merged", complex->num_duplicates}};
   j["rank_h1"] = extractor.getRank();
   j["parameters"]["min_persistence"] = min_persistence;
+  j["parameters"]["block_points"] = static_cast<std::size_t>(block_points);
+  j["complex"]["slabs"] = refine.getStats().blocks;
   // The default budget depends on the machine's free memory: reported as such, so that the
   // report stays byte-identical across runs (--no-timings).
   j["parameters"]["max_memory_mib"] =

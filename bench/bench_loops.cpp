@@ -95,6 +95,7 @@ usage()
                "usage: pcl_loops_bench --shape torus|mug --points N --factor F\n"
                "                       [--mesh MUG.ply] [--seed S] [--threads N] [--no-sparse-probe]\n"
                "                       [--cocycle-passes N] [--no-class-caps] [--no-root-exclusion]\n"
+               "                       [--block-points N]\n"
                "                       [--plain | --approximate |\n"
                "                        --cgal-only | --barcode] [--hand NAME [--min-loop-diameter X]]\n"
                "  --hand: the whole pipeline through the PCL classes (K_d, loops above the\n"
@@ -117,6 +118,7 @@ main(int argc, char** argv)
   bool no_caps = false;
   bool no_exclusion = false;
   int cocycle_passes = ShortestBasisOptions().cocycle_passes;
+  std::size_t block_points = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -154,6 +156,8 @@ main(int argc, char** argv)
       no_caps = true;
     else if (a == "--no-root-exclusion")
       no_exclusion = true;
+    else if (a == "--block-points")
+      block_points = std::strtoul(next(), nullptr, 10);
     else if (a == "--hand")
       hand_name = next();
     else if (a == "--min-loop-diameter")
@@ -305,7 +309,8 @@ main(int argc, char** argv)
   DelaunayStats ds;
   std::string err;
   const auto t0 = Clock::now();
-  if (!buildDelaunayComplex(&pts[0][0], pts.size(), nullptr, d, c, &err, true, &ds)) {
+  if (!buildDelaunayComplex(&pts[0][0], pts.size(), nullptr, d, c, &err, true, &ds,
+                            block_points)) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return 3;
   }
@@ -339,7 +344,9 @@ main(int argc, char** argv)
               "\"annotation_ms\":%.2f,\"search_ms\":%.2f,\"loop_stage_ms\":%.2f,"
               "\"loop_stage_cpu_ms\":%.2f,\"threads\":%d,\"cocycle_passes\":%d,\"roots\":%zu,\"capped_roots\":%zu,\"excluding_roots\":%zu,\"settled\":%zu,\"complex_bytes\":%zu,"
               "\"rss_before_kb\":%ld,\"peak_rss_kb\":%ld,\"peak_above_input_bytes_per_point\":%.1f,"
-              "\"delaunay_peak_above_input_bytes_per_point\":%.1f}\n",
+              "\"delaunay_peak_above_input_bytes_per_point\":%.1f,\"block_points\":%zu,"
+              "\"blocks\":%zu,\"largest_block\":%zu,\"block_points_total\":%zu,"
+              "\"block_inserted\":%zu}\n",
               shape.c_str(), pts.size(), factor,
               plain ? "plain" : approximate ? "approximate" : "exact", spacing, d,
               c.numVertices(), c.edges.size(), c.triangles.size(), c.num_tetrahedra,
@@ -348,6 +355,7 @@ main(int argc, char** argv)
               threads, cocycle_passes, res.stats.phase1_roots + res.stats.phase2_roots, res.stats.capped_roots, res.stats.excluding_roots, res.stats.settled_vertices,
               c.memoryBytes(), rss0, peak,
               1024.0 * static_cast<double>(peak - rss0) / static_cast<double>(pts.size()),
-              1024.0 * static_cast<double>(peak_delaunay - rss0) / static_cast<double>(pts.size()));
+              1024.0 * static_cast<double>(peak_delaunay - rss0) / static_cast<double>(pts.size()),
+              block_points, ds.blocks, ds.largest_block, ds.block_points_total, ds.block_inserted);
   return 0;
 }

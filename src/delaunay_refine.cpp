@@ -5,6 +5,8 @@
 #include <pcl_loops/delaunay_refine.h>
 #include <pcl_loops/impl/delaunay_refine.hpp>
 
+#include <algorithm>
+
 #ifndef PCL_NO_PRECOMPILE
 #include <pcl/impl/instantiate.hpp>
 #include <pcl/point_types.h>
@@ -14,14 +16,19 @@ PCL_INSTANTIATE(DelaunayRefine, (pcl::PointXYZ)(pcl::PointXYZRGB)(pcl::PointXYZR
 namespace pcl_loops {
 
 std::size_t
-estimateComplexMemory(std::size_t num_points, bool full)
+estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_points)
 {
   // Per point: CGAL's triangulation (measured 1.2-1.4 KB on surface samples) with some
   // head room, the arrays of K_d (edges 16 B, triangles 12 B, CSR adjacency, about 600 B
   // at d = 8 x spacing), and for the whole complex its edges, triangles, tetrahedra and
   // reduction (about 1.2 KB more).
-  const double per_point = 1600.0 + 600.0 + (full ? 1200.0 : 0.0);
-  const double bytes = per_point * static_cast<double>(num_points) + 16.0 * 1024 * 1024;
+  // In slabs (block_points > 0) the triangulation holds the largest slab with its
+  // neighbourhood (taken as twice the slab) at a time, and a kd-tree and marks for all.
+  const double n = static_cast<double>(num_points);
+  const bool slabs = block_points > 0 && !full && static_cast<double>(block_points) < n;
+  const double triangulated = slabs ? std::min(n, 2.0 * static_cast<double>(block_points)) : n;
+  const double bytes = 1600.0 * triangulated + (600.0 + (full ? 1200.0 : 0.0) + (slabs ? 64.0 : 0.0)) * n +
+                       16.0 * 1024 * 1024;
   return bytes >= 1.8e19 ? static_cast<std::size_t>(-1) : static_cast<std::size_t>(bytes);
 }
 

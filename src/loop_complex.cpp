@@ -8,6 +8,8 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include "delaunay_blocks.h"
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -141,7 +143,8 @@ buildComplex(const double* xyz,
              LoopComplex& out,
              std::string* error,
              bool keep_tetrahedra,
-             DelaunayStats* stats)
+             DelaunayStats* stats,
+             std::size_t block_points)
 {
   using Clock = std::chrono::steady_clock;
   auto ms = [](Clock::time_point a, Clock::time_point b) {
@@ -244,7 +247,22 @@ buildComplex(const double* xyz,
   }
 
   Clock::time_point t2;
-  {
+  bool blocked = false;
+  if (block_points > 0 && std::isfinite(d) && n > block_points) {
+    const auto t1 = Clock::now();
+    detail::BlockStats bs;
+    blocked = detail::buildBlockedSimplices(out.positions, d, block_points, keep_tetrahedra, out, &bs);
+    t2 = Clock::now();
+    if (stats) {
+      stats->preprocess_ms = ms(t0, t1);
+      stats->triangulation_ms = ms(t1, t2);
+      stats->blocks = blocked ? bs.blocks : 0;
+      stats->largest_block = blocked ? bs.largest_block : 0;
+      stats->block_points_total = blocked ? bs.points_total : 0;
+      stats->block_inserted = blocked ? bs.inserted : 0;
+    }
+  }
+  if (!blocked) {
     Delaunay dt;
     std::vector<std::pair<Delaunay::Point, int>> pts;
     pts.reserve(n);
@@ -426,9 +444,11 @@ buildDelaunayComplex(const double* xyz,
                      LoopComplex& out,
                      std::string* error,
                      bool keep_tetrahedra,
-                     DelaunayStats* stats)
+                     DelaunayStats* stats,
+                     std::size_t block_points)
 {
-  return buildComplex(xyz, num_points, indices, d, false, out, error, keep_tetrahedra, stats);
+  return buildComplex(xyz, num_points, indices, d, false, out, error, keep_tetrahedra, stats,
+                      block_points);
 }
 
 bool
@@ -440,7 +460,7 @@ buildFullDelaunayComplex(const double* xyz,
                          DelaunayStats* stats)
 {
   return buildComplex(xyz, num_points, indices, std::numeric_limits<double>::infinity(),
-                      true, out, error, true, stats);
+                      true, out, error, true, stats, 0);
 }
 
 LoopComplex

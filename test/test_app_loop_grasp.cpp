@@ -541,3 +541,31 @@ TEST_F(AppTest, AutoDAndMemoryOptionErrors)
   EXPECT_NE(r.err.find("voxel"), std::string::npos) << r.err;
   EXPECT_TRUE(files().empty());
 }
+
+TEST_F(AppTest, BlockPointsGiveTheSameReport)
+{
+  // Slabs change how K_d is built, not what it is: the same complex and loops.
+  for (const auto& bad : {"-5", "1.5", "nan", "many"}) {
+    const Result r = run({kSample, "-d", "0.012", "--block-points", bad});
+    EXPECT_EQ(r.code, 1) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--block-points"), std::string::npos) << r.err;
+  }
+  const Result a = run({kSample, "-d", "0.012", "--no-grasps", "--no-timings", "--json", path("a.json")});
+  ASSERT_EQ(a.code, 0) << a.err;
+  const Result b = run({kSample, "-d", "0.012", "--no-grasps", "--no-timings", "--block-points", "1000",
+                        "--json", path("b.json")});
+  ASSERT_EQ(b.code, 0) << b.err;
+  auto ja = nlohmann::json::parse(readAll(path("a.json")));
+  auto jb = nlohmann::json::parse(readAll(path("b.json")));
+  EXPECT_EQ(ja["parameters"]["block_points"], 0);
+  EXPECT_EQ(jb["parameters"]["block_points"], 1000);
+  EXPECT_EQ(ja["complex"]["slabs"], 0);
+  EXPECT_GE(jb["complex"]["slabs"].get<int>(), 2);
+  for (auto* j : {&ja, &jb}) {
+    (*j)["parameters"].erase("block_points");
+    (*j)["complex"].erase("slabs");
+  }
+  EXPECT_EQ(ja["complex"], jb["complex"]);
+  EXPECT_EQ(ja["loops"], jb["loops"]);
+  EXPECT_FALSE(ja["loops"].empty());
+}

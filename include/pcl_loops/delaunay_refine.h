@@ -27,10 +27,11 @@ using FiltrationPersistenceConstPtr = std::shared_ptr<const FiltrationPersistenc
 /** \brief Rough peak memory of building a complex of \a num_points points, in bytes:
  *  CGAL's triangulation (about 1.4 KB per point measured on surface samples, 14-17
  *  tetrahedra per vertex) plus the flat arrays of K_d; \a full adds the whole Delaunay
- *  complex kept for persistence (auto d). An estimate for refusing hopeless inputs
- *  before the work, not a bound. */
+ *  complex kept for persistence (auto d); \a block_points > 0 counts the triangulation
+ *  of twice that many points only (DelaunayRefine::setBlockPoints). An estimate for
+ *  refusing hopeless inputs before the work, not a bound. */
 PCL_LOOPS_EXPORTS std::size_t
-estimateComplexMemory(std::size_t num_points, bool full);
+estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_points = 0);
 
 /** \brief Builds the refined Delaunay complex K_d of the input cloud (paper Sec. III-C).
  *
@@ -137,6 +138,24 @@ public:
     return memory_limit_;
   }
 
+  /** \brief Triangulate clouds of more than \a points points in slabs of about that
+   *  many (0, the default: one triangulation of the whole cloud). The complex is exactly
+   *  the same (buildDelaunayComplex()); the triangulation's memory, about 0.5-1.4 KB per
+   *  point, is then bounded by the largest slab's instead of the whole cloud's, at
+   *  several times the stage's time (bench/README.md, "Slabs"). For clouds too large to
+   *  triangulate at once; not used with auto d or setComputePersistence(), which need
+   *  the whole Delaunay complex. */
+  inline void
+  setBlockPoints(std::size_t points)
+  {
+    block_points_ = points;
+  }
+  inline std::size_t
+  getBlockPoints() const
+  {
+    return block_points_;
+  }
+
   /** \brief The d of the last compute(): the given one, or the automatic choice. */
   inline double
   getUsedMaxEdgeLength() const
@@ -196,6 +215,7 @@ protected:
   bool compute_persistence_ = false;
   AutoDOptions auto_options_;
   std::size_t memory_limit_ = 0;
+  std::size_t block_points_ = 0;
   double used_d_ = 0.0;
   AutoDResult auto_result_;
   FiltrationPersistenceConstPtr persistence_;

@@ -111,6 +111,13 @@ struct DelaunayStats
   double preprocess_ms = 0.0;    ///< validation, NaN skipping, duplicate merging
   double triangulation_ms = 0.0; ///< CGAL's Delaunay triangulation alone
   double extraction_ms = 0.0;    ///< K_d: edges, triangles, tetrahedra, adjacency
+  /** \brief Slabs triangulated one after another (0: one triangulation of the whole
+   *  cloud; see buildDelaunayComplex's \a block_points). triangulation_ms then covers
+   *  the slabs' triangulations and the checks of their simplices. */
+  std::size_t blocks = 0;
+  std::size_t largest_block = 0;  ///< most points in one slab's triangulation
+  std::size_t block_points_total = 0; ///< points over all slabs' triangulations
+  std::size_t block_inserted = 0; ///< of those, points added past the slabs' margins
 };
 
 /** \brief Builds K_d from raw coordinates with CGAL's 3D Delaunay triangulation.
@@ -123,6 +130,12 @@ struct DelaunayStats
  * \param[out] error         a message naming the problem when false is returned
  * \param[in] keep_tetrahedra store the tetrahedra (they are always counted)
  * \param[out] stats          stage times (optional)
+ * \param[in] block_points   0 (the default): one triangulation of the whole cloud.
+ *   Otherwise clouds of more points are cut along their longest axis into slabs of about
+ *   this many points, triangulated one at a time with their neighbourhood (2 d wide, and
+ *   more where a simplex needs it to be shown Delaunay): the same complex, exactly, with
+ *   the triangulation's memory bounded by the largest slab's. Falls back to one
+ *   triangulation when a slab is flat (coplanar points).
  * \return false on bad parameters (d <= 0, NaN, Inf; bad indices), true otherwise.
  * Fewer than 4 affinely independent points give the lower-dimensional complex.
  */
@@ -134,7 +147,8 @@ buildDelaunayComplex(const double* xyz,
                      LoopComplex& out,
                      std::string* error = nullptr,
                      bool keep_tetrahedra = true,
-                     DelaunayStats* stats = nullptr);
+                     DelaunayStats* stats = nullptr,
+                     std::size_t block_points = 0);
 
 /** \brief Builds the whole Delaunay complex (every finite edge, triangle and
  *  tetrahedron, d = +Inf): the edge-length filtration of which every K_d is a

@@ -63,7 +63,7 @@ pcl_loops::DelaunayRefine<PointT>::compute(LoopComplex& complex)
   persistence_.reset();
   const bool full = auto_d_ || compute_persistence_;
   if (memory_limit_ > 0) {
-    const std::size_t need = estimateComplexMemory(indices_->size(), full);
+    const std::size_t need = estimateComplexMemory(indices_->size(), full, full ? 0 : block_points_);
     if (need > memory_limit_) {
       deinitCompute();
       return fail("the complex of " + std::to_string(indices_->size()) +
@@ -76,7 +76,7 @@ pcl_loops::DelaunayRefine<PointT>::compute(LoopComplex& complex)
   bool ok = false;
   if (!full) {
     ok = buildDelaunayComplex(xyz.data(), input_->size(), indices_.get(), max_edge_length_,
-                              complex, &err, keep_tetrahedra_, &stats_);
+                              complex, &err, keep_tetrahedra_, &stats_, block_points_);
     used_d_ = max_edge_length_;
   }
   else {

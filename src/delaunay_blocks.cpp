@@ -1,0 +1,605 @@
+/*
+ * pcl_loops — K_d from Delaunay triangulations of slabs of the cloud (bounded memory);
+ * see delaunay_blocks.h.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include "delaunay_blocks.h"
+
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <numeric>
+#include <utility>
+
+namespace pcl_loops {
+namespace detail {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, Kernel>;
+using Cb = CGAL::Triangulation_cell_base_with_info_3<int, Kernel,
+                                                     CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+using Point = Kernel::Point_3;
+
+inline double
+dist(const std::array<double, 3>& a, const std::array<double, 3>& b)
+{
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+/** A kd-tree over all points for ball queries (leaves of up to 16 points). */
+class PointTree
+{
+public:
+  /** Over the points \a ids of \a p. */
+  PointTree(const std::vector<std::array<double, 3>>& p, std::vector<int> ids)
+    : p_(p), idx_(std::move(ids))
+  {
+    nodes_.reserve(2 * (idx_.size() / kLeaf + 1));
+    if (!idx_.empty())
+      build(0, static_cast<int>(idx_.size()));
+  }
+
+  /** f(id) for every point within distance r of c (and maybe a few more), skipping
+   *  nodes whose range on \a axis lies inside [lo, hi). */
+  template <typename F>
+  void
+  ball(const double* c, double r, int axis, double lo, double hi, F&& f) const
+  {
+    if (nodes_.empty())
+      return;
+    const double r2 = r * r;
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& nd = nodes_[static_cast<std::size_t>(stack[--top])];
+      ++visited;
+      if (nd.lo[axis] >= lo && nd.hi[axis] < hi)
+        continue;
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double e = c[k] < nd.lo[k] ? nd.lo[k] - c[k] : (c[k] > nd.hi[k] ? c[k] - nd.hi[k] : 0.0);
+        d2 += e * e;
+      }
+      if (d2 > r2)
+        continue;
+      if (nd.left < 0) {
+        for (int i = nd.begin; i < nd.end; ++i) {
+          const int q = idx_[static_cast<std::size_t>(i)];
+          const auto& pq = p_[static_cast<std::size_t>(q)];
+          const double dx = pq[0] - c[0], dy = pq[1] - c[1], dz = pq[2] - c[2];
+          if (dx * dx + dy * dy + dz * dz <= r2)
+            f(q);
+        }
+        continue;
+      }
+      stack[top++] = nd.left;
+      stack[top++] = nd.right;
+    }
+  }
+
+  mutable std::size_t visited = 0;
+
+private:
+  static constexpr int kLeaf = 16;
+  struct Node
+  {
+    double lo[3], hi[3];
+    int begin, end, left, right;
+  };
+
+  int
+  build(int b, int e)
+  {
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.push_back(Node());
+    Node nd;
+    nd.begin = b;
+    nd.end = e;
+    nd.left = nd.right = -1;
+    for (int k = 0; k < 3; ++k) {
+      nd.lo[k] = std::numeric_limits<double>::infinity();
+      nd.hi[k] = -std::numeric_limits<double>::infinity();
+    }
+    for (int i = b; i < e; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const double x = p_[static_cast<std::size_t>(idx_[static_cast<std::size_t>(i)])][static_cast<std::size_t>(k)];
+        nd.lo[k] = std::min(nd.lo[k], x);
+        nd.hi[k] = std::max(nd.hi[k], x);
+      }
+    if (e - b > kLeaf) {
+      int axis = 0;
+      for (int k = 1; k < 3; ++k)
+        if (nd.hi[k] - nd.lo[k] > nd.hi[axis] - nd.lo[axis])
+          axis = k;
+      const int mid = b + (e - b) / 2;
+      std::nth_element(idx_.begin() + b, idx_.begin() + mid, idx_.begin() + e, [&](int x, int y) {
+        return p_[static_cast<std::size_t>(x)][static_cast<std::size_t>(axis)] <
+               p_[static_cast<std::size_t>(y)][static_cast<std::size_t>(axis)];
+      });
+      nd.left = build(b, mid);
+      nd.right = build(mid, e);
+    }
+    nodes_[static_cast<std::size_t>(id)] = nd;
+    return id;
+  }
+
+  const std::vector<std::array<double, 3>>& p_;
+  std::vector<int> idx_;
+  std::vector<Node> nodes_;
+};
+
+} // namespace
+
+bool
+buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
+                      double d,
+                      std::size_t block_points,
+                      bool keep_tetrahedra,
+                      LoopComplex& out,
+                      BlockStats* stats)
+{
+  const std::size_t n = pos.size();
+  if (stats)
+    *stats = BlockStats();
+  if (block_points == 0 || n <= block_points || !(std::isfinite(d) && d > 0))
+    return false;
+  // The longest axis of the bounding box, and cuts along it at equal counts.
+  std::array<double, 3> lo3, hi3;
+  lo3.fill(std::numeric_limits<double>::infinity());
+  hi3.fill(-std::numeric_limits<double>::infinity());
+  for (const auto& p : pos)
+    for (int k = 0; k < 3; ++k) {
+      lo3[static_cast<std::size_t>(k)] = std::min(lo3[static_cast<std::size_t>(k)], p[static_cast<std::size_t>(k)]);
+      hi3[static_cast<std::size_t>(k)] = std::max(hi3[static_cast<std::size_t>(k)], p[static_cast<std::size_t>(k)]);
+    }
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (hi3[static_cast<std::size_t>(k)] - lo3[static_cast<std::size_t>(k)] >
+        hi3[static_cast<std::size_t>(axis)] - lo3[static_cast<std::size_t>(axis)])
+      axis = k;
+  const std::size_t ax = static_cast<std::size_t>(axis);
+  std::vector<double> xs(n);
+  for (std::size_t v = 0; v < n; ++v)
+    xs[v] = pos[v][ax];
+  std::vector<double> cuts;
+  {
+    std::vector<double> sorted = xs;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t wanted = (n + block_points - 1) / block_points;
+    for (std::size_t k = 1; k < wanted; ++k) {
+      const double c = sorted[k * n / wanted];
+      if (c > sorted.front() && (cuts.empty() || c > cuts.back()))
+        cuts.push_back(c);
+    }
+  }
+  if (cuts.empty())
+    return false;
+  const std::size_t nb = cuts.size() + 1;
+  auto slab_of = [&](std::size_t v) {
+    return static_cast<std::size_t>(std::upper_bound(cuts.begin(), cuts.end(), xs[v]) - cuts.begin());
+  };
+  std::vector<std::uint32_t> slab(n);
+  for (std::size_t v = 0; v < n; ++v)
+    slab[v] = static_cast<std::uint32_t>(slab_of(v));
+  const double margin = 2.0 * d;
+  // The points are searched band by band: the bands lie between the slabs' range ends,
+  // so a slab's range is a union of bands and its searches look only at the bands
+  // outside it (near its balls' caps past its ends).
+  std::vector<double> ends;
+  for (const double c : cuts) {
+    ends.push_back(c - margin);
+    ends.push_back(c + margin);
+  }
+  std::sort(ends.begin(), ends.end());
+  ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+  std::vector<PointTree> bands;
+  {
+    std::vector<std::vector<int>> ids(ends.size() + 1);
+    for (std::size_t v = 0; v < n; ++v)
+      ids[static_cast<std::size_t>(std::upper_bound(ends.begin(), ends.end(), xs[v]) - ends.begin())]
+          .push_back(static_cast<int>(v));
+    bands.reserve(ids.size());
+    for (auto& b : ids)
+      bands.emplace_back(pos, std::move(b));
+  }
+  std::size_t visited_total = 0;
+  std::vector<int> added(n, -1); // slab that added the point past its range
+  out.edges.clear();
+  out.triangles.clear();
+  out.tetrahedra.clear();
+  out.num_tetrahedra = 0;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::size_t n_relevant = 0, n_queries = 0, n_pencil = 0, n_pencil_ok = 0, n_exact = 0, n_ring = 0;
+
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double lo = k == 0 ? -inf : cuts[k - 1] - margin;
+    const double hi = k + 1 == nb ? inf : cuts[k] + margin;
+    auto local = [&](int v) {
+      const double x = xs[static_cast<std::size_t>(v)];
+      return (x >= lo && x < hi) || added[static_cast<std::size_t>(v)] == static_cast<int>(k);
+    };
+    const std::uint32_t k32 = static_cast<std::uint32_t>(k);
+    auto owned = [&](int a, int b) { return slab[static_cast<std::size_t>(std::min(a, b))] == k32; };
+    auto short_edge = [&](int a, int b) {
+      return dist(pos[static_cast<std::size_t>(std::min(a, b))], pos[static_cast<std::size_t>(std::max(a, b))]) < d;
+    };
+    Delaunay dt;
+    {
+      std::vector<std::pair<Point, int>> pts;
+      for (std::size_t v = 0; v < n; ++v)
+        if (xs[v] >= lo && xs[v] < hi)
+          pts.emplace_back(Point(pos[v][0], pos[v][1], pos[v][2]), static_cast<int>(v));
+      dt.insert(pts.begin(), pts.end());
+      if (stats) {
+        ++stats->blocks;
+        stats->points_total += pts.size();
+      }
+    }
+    if (dt.dimension() != 3) {
+      out.edges.clear();
+      out.triangles.clear();
+      out.tetrahedra.clear();
+      out.num_tetrahedra = 0;
+      return false;
+    }
+    struct EdgeEntry
+    {
+      int a, b, cell;
+    };
+    // Cell status: 0 not looked at, 1 empty ball (shown), 2 ball holds other points
+    // (their ids in conflicts), 3 ball reaches past the slab's range, not searched yet.
+    std::vector<char> status;
+    std::vector<Delaunay::Cell_handle> handle;
+    std::vector<std::pair<int, int>> conflicts; // (cell, point)
+    std::vector<EdgeEntry> edge_entries;
+    std::vector<char> needed;
+    std::vector<int> to_add;
+    auto ball_of = [&](Delaunay::Cell_handle ch, double* c, double& r) {
+      const Point cc = CGAL::circumcenter(ch->vertex(0)->point(), ch->vertex(1)->point(),
+                                          ch->vertex(2)->point(), ch->vertex(3)->point());
+      r = std::sqrt(CGAL::to_double(CGAL::squared_distance(cc, ch->vertex(0)->point())));
+      c[0] = cc.x();
+      c[1] = cc.y();
+      c[2] = cc.z();
+      // Slack for the inexact centre and radius (the in-sphere tests are exact).
+      return 1e-7 * (r + d) + 1e-9 * (std::abs(c[0]) + std::abs(c[1]) + std::abs(c[2]));
+    };
+    // Searches the ball of cell ci for points the slab does not have (status 3 -> 1 or 2).
+    auto search = [&](int ci) {
+      const auto ch = handle[static_cast<std::size_t>(ci)];
+      double c[3], r;
+      const double eps = ball_of(ch, c, r);
+      const Point& p0 = ch->vertex(0)->point();
+      const Point& p1 = ch->vertex(1)->point();
+      const Point& p2 = ch->vertex(2)->point();
+      const Point& p3 = ch->vertex(3)->point();
+      bool empty = true;
+      auto test = [&](int q) {
+        if (local(q))
+          return;
+        const auto& pq = pos[static_cast<std::size_t>(q)];
+        const double dx = pq[0] - c[0], dy = pq[1] - c[1], dz = pq[2] - c[2];
+        const double dq = std::sqrt(dx * dx + dy * dy + dz * dz);
+        // Clearly inside (past the slack of the inexact ball), or inside by the exact test.
+        ++n_exact;
+        n_ring += !(dq < r - eps);
+        if (dq < r - eps ||
+            CGAL::side_of_bounded_sphere(p0, p1, p2, p3, Point(pq[0], pq[1], pq[2])) !=
+                CGAL::ON_UNBOUNDED_SIDE) {
+          conflicts.emplace_back(ci, q);
+          empty = false;
+        }
+      };
+      ++n_queries;
+      if (std::isfinite(r) && std::isfinite(eps))
+        for (std::size_t b = 0; b < bands.size(); ++b) {
+          const double b_lo = b == 0 ? -inf : ends[b - 1];
+          const double b_hi = b == ends.size() ? inf : ends[b];
+          if (b_lo >= lo && b_hi <= hi)
+            continue; // inside the slab's range
+          if (b_hi < c[axis] - r - eps || b_lo > c[axis] + r + eps)
+            continue;
+          bands[b].ball(c, r + eps, axis, lo, hi, test);
+        }
+      else // no usable ball (cannot happen for a finite cell of a 3D triangulation)
+        for (std::size_t q = 0; q < n; ++q)
+          test(static_cast<int>(q));
+      status[static_cast<std::size_t>(ci)] = empty ? 1 : 2;
+    };
+    // A simplex with cells cs around it: shown Delaunay when one of them has an empty
+    // ball (searched in order of radius, smallest first); otherwise those cells' points
+    // are to be added.
+    std::vector<std::pair<double, int>> order;
+    auto settle = [&](const int* cs, std::size_t m) {
+      order.clear();
+      for (std::size_t i = 0; i < m; ++i) {
+        const char s = status[static_cast<std::size_t>(cs[i])];
+        if (s == 1)
+          return true;
+        if (s == 3) {
+          double c[3], r;
+          ball_of(handle[static_cast<std::size_t>(cs[i])], c, r);
+          order.emplace_back(r, cs[i]);
+        }
+      }
+      std::sort(order.begin(), order.end());
+      for (const auto& o : order) {
+        search(o.second);
+        if (status[static_cast<std::size_t>(o.second)] == 1)
+          return true;
+      }
+      for (std::size_t i = 0; i < m; ++i)
+        needed[static_cast<std::size_t>(cs[i])] = 1;
+      return false;
+    };
+    // The pencil test of facet j of cell ch (see above).
+    auto pencil = [&](Delaunay::Cell_handle ch, int j) {
+      int f[3], m = 0;
+      for (int x = 0; x < 4; ++x)
+        if (x != j)
+          f[m++] = x;
+      const Point& a = ch->vertex(f[0])->point();
+      const Point& b = ch->vertex(f[1])->point();
+      const Point& c = ch->vertex(f[2])->point();
+      const Point cs = CGAL::circumcenter(a, b, c);
+      Kernel::Vector_3 nrm = CGAL::cross_product(b - a, c - a);
+      const double nl = std::sqrt(CGAL::to_double(nrm.squared_length()));
+      if (!(nl > 0) || !std::isfinite(nl))
+        return false;
+      nrm = nrm / nl;
+      const double rho2 = CGAL::to_double(CGAL::squared_distance(cs, a));
+      const double rho = std::sqrt(rho2);
+      auto param = [&](Delaunay::Cell_handle x) {
+        const Point cc = CGAL::circumcenter(x->vertex(0)->point(), x->vertex(1)->point(),
+                                            x->vertex(2)->point(), x->vertex(3)->point());
+        return CGAL::to_double((cc - cs) * nrm);
+      };
+      const double t1 = param(ch);
+      double t_lo, t_hi;
+      const auto cn = ch->neighbor(j);
+      if (dt.is_infinite(cn)) {
+        // vertex j is on cell ch's sphere and inside the pencil's balls past it
+        const double sj = CGAL::to_double((ch->vertex(j)->point() - cs) * nrm);
+        if (sj > 0) {
+          t_lo = -inf;
+          t_hi = t1;
+        }
+        else {
+          t_lo = t1;
+          t_hi = inf;
+        }
+      }
+      else {
+        const double t2 = param(cn);
+        t_lo = std::min(t1, t2);
+        t_hi = std::max(t1, t2);
+      }
+      double ts;
+      if (std::isfinite(t_lo) && std::isfinite(t_hi)) {
+        const double w = t_hi - t_lo;
+        if (!(w > 1e-6 * (rho + std::abs(t_lo) + std::abs(t_hi))))
+          return false; // the two balls (nearly) the same: no room to choose
+        ts = std::min(std::max(0.0, t_lo + 0.1 * w), t_hi - 0.1 * w);
+      }
+      else if (std::isfinite(t_lo))
+        ts = std::max(0.0, t_lo + 0.1 * (std::abs(t_lo) + rho));
+      else if (std::isfinite(t_hi))
+        ts = std::min(0.0, t_hi - 0.1 * (std::abs(t_hi) + rho));
+      else
+        return false;
+      const double ctr[3] = {CGAL::to_double(cs.x()) + ts * CGAL::to_double(nrm.x()),
+                             CGAL::to_double(cs.y()) + ts * CGAL::to_double(nrm.y()),
+                             CGAL::to_double(cs.z()) + ts * CGAL::to_double(nrm.z())};
+      const double r = std::sqrt(rho2 + ts * ts);
+      const double eps = 1e-7 * (r + d) + 1e-9 * (std::abs(ctr[0]) + std::abs(ctr[1]) + std::abs(ctr[2]));
+      ++n_pencil;
+      const bool in = std::isfinite(r) && ctr[axis] - r - eps > lo && ctr[axis] + r + eps < hi;
+      n_pencil_ok += in;
+      return in;
+    };
+    for (;;) {
+      if (stats)
+        ++stats->rounds;
+      int cells = 0;
+      for (auto it = dt.all_cells_begin(); it != dt.all_cells_end(); ++it)
+        it->info() = -1;
+      handle.clear();
+      for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
+        it->info() = cells++;
+        handle.push_back(it);
+      }
+      status.assign(static_cast<std::size_t>(cells), 0);
+      needed.assign(static_cast<std::size_t>(cells), 0);
+      conflicts.clear();
+      edge_entries.clear();
+      // 1. The tetrahedra around the slab's own short edges whose balls lie inside the
+      //    slab's range (empty: the triangulation holds every point there).
+      for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
+        int t[4];
+        for (int j = 0; j < 4; ++j)
+          t[j] = it->vertex(j)->info();
+        bool relevant = false;
+        for (int x = 0; x < 4 && !relevant; ++x)
+          for (int y = x + 1; y < 4 && !relevant; ++y)
+            relevant = owned(t[x], t[y]) && short_edge(t[x], t[y]);
+        if (!relevant)
+          continue;
+        ++n_relevant;
+        double c[3], r;
+        const double eps = ball_of(it, c, r);
+        status[static_cast<std::size_t>(it->info())] =
+            std::isfinite(r) && c[axis] - r - eps > lo && c[axis] + r + eps < hi ? 1 : 3;
+      }
+      // 2. The slab's simplices of K_d without such a tetrahedron around them.
+      bool all_certified = true;
+      for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
+        int t[4];
+        for (int j = 0; j < 4; ++j)
+          t[j] = it->vertex(j)->info();
+        const int ci = it->info();
+        bool sh[4][4];
+        for (int x = 0; x < 4; ++x)
+          for (int y = x + 1; y < 4; ++y)
+            sh[x][y] = sh[y][x] = short_edge(t[x], t[y]);
+        for (int x = 0; x < 4; ++x)
+          for (int y = x + 1; y < 4; ++y)
+            if (sh[x][y] && owned(t[x], t[y]))
+              edge_entries.push_back({std::min(t[x], t[y]), std::max(t[x], t[y]), ci});
+        const int tmin = std::min(std::min(t[0], t[1]), std::min(t[2], t[3]));
+        const bool all6 = sh[0][1] && sh[0][2] && sh[0][3] && sh[1][2] && sh[1][3] && sh[2][3];
+        if (all6 && slab[static_cast<std::size_t>(tmin)] == k32 && !settle(&ci, 1))
+          all_certified = false;
+        // Facets, each once (from its cell of smaller index, or its only finite one). A
+        // facet is Delaunay when a ball of its pencil between its two cells' balls lies
+        // inside the slab's range; then so are its edges.
+        for (int j = 0; j < 4; ++j) {
+          const int nj = it->neighbor(j)->info();
+          if (nj >= 0 && nj < ci)
+            continue;
+          int f[3], m = 0;
+          for (int x = 0; x < 4; ++x)
+            if (x != j)
+              f[m++] = x;
+          bool own_edge = false;
+          for (int x = 0; x < 3; ++x)
+            for (int y = x + 1; y < 3; ++y)
+              own_edge = own_edge || (sh[f[x]][f[y]] && owned(t[f[x]], t[f[y]]));
+          if (!own_edge)
+            continue; // neither an own triangle (its smallest vertex's edges) nor own edges
+          const bool cert = status[static_cast<std::size_t>(ci)] == 1 ||
+                            (nj >= 0 && status[static_cast<std::size_t>(nj)] == 1) || pencil(it, j);
+          if (cert)
+            for (int x = 0; x < 3; ++x)
+              for (int y = x + 1; y < 3; ++y)
+                if (sh[f[x]][f[y]] && owned(t[f[x]], t[f[y]]))
+                  edge_entries.push_back({std::min(t[f[x]], t[f[y]]), std::max(t[f[x]], t[f[y]]), -1});
+          if (!(sh[f[0]][f[1]] && sh[f[0]][f[2]] && sh[f[1]][f[2]]))
+            continue;
+          const int fmin = std::min(std::min(t[f[0]], t[f[1]]), t[f[2]]);
+          if (slab[static_cast<std::size_t>(fmin)] != k32 || cert)
+            continue;
+          const int cs[2] = {ci, nj};
+          if (!settle(cs, nj >= 0 ? 2 : 1))
+            all_certified = false;
+        }
+      }
+      std::sort(edge_entries.begin(), edge_entries.end(), [](const EdgeEntry& x, const EdgeEntry& y) {
+        return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.cell < y.cell);
+      });
+      std::vector<int> cs;
+      for (std::size_t i = 0; i < edge_entries.size();) {
+        std::size_t j = i;
+        cs.clear();
+        bool by_facet = false;
+        while (j < edge_entries.size() && edge_entries[j].a == edge_entries[i].a &&
+               edge_entries[j].b == edge_entries[i].b) {
+          if (edge_entries[j].cell < 0)
+            by_facet = true;
+          else
+            cs.push_back(edge_entries[j].cell);
+          ++j;
+        }
+        if (!by_facet && !settle(cs.data(), cs.size()))
+          all_certified = false;
+        i = j;
+      }
+      if (all_certified)
+        break;
+      to_add.clear();
+      for (const auto& cf : conflicts)
+        if (needed[static_cast<std::size_t>(cf.first)] && added[static_cast<std::size_t>(cf.second)] != static_cast<int>(k)) {
+          added[static_cast<std::size_t>(cf.second)] = static_cast<int>(k);
+          to_add.push_back(cf.second);
+        }
+      if (to_add.empty()) {
+        // Every such simplex's cells have points in their balls that the slab lacks,
+        // so some are new. Cannot happen; refuse rather than loop.
+        out.edges.clear();
+        out.triangles.clear();
+        out.tetrahedra.clear();
+        out.num_tetrahedra = 0;
+        return false;
+      }
+      std::vector<std::pair<Point, int>> pts;
+      pts.reserve(to_add.size());
+      for (int q : to_add)
+        pts.emplace_back(Point(pos[static_cast<std::size_t>(q)][0], pos[static_cast<std::size_t>(q)][1],
+                               pos[static_cast<std::size_t>(q)][2]),
+                         q);
+      dt.insert(pts.begin(), pts.end());
+      if (stats)
+        stats->inserted += to_add.size();
+    }
+    if (stats)
+      stats->largest_block = std::max<std::size_t>(stats->largest_block, dt.number_of_vertices());
+    // 3. The slab's simplices, all certified now.
+    for (std::size_t i = 0; i < edge_entries.size();) {
+      std::size_t j = i;
+      while (j < edge_entries.size() && edge_entries[j].a == edge_entries[i].a &&
+             edge_entries[j].b == edge_entries[i].b)
+        ++j;
+      const int a = edge_entries[i].a, b = edge_entries[i].b;
+      out.edges.push_back({a, b, dist(pos[static_cast<std::size_t>(a)], pos[static_cast<std::size_t>(b)])});
+      i = j;
+    }
+    for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
+      int t[4];
+      for (int j = 0; j < 4; ++j)
+        t[j] = it->vertex(j)->info();
+      const int ci = it->info();
+      bool sh[4][4];
+      for (int x = 0; x < 4; ++x)
+        for (int y = x + 1; y < 4; ++y)
+          sh[x][y] = sh[y][x] = short_edge(t[x], t[y]);
+      const int tmin = std::min(std::min(t[0], t[1]), std::min(t[2], t[3]));
+      if (sh[0][1] && sh[0][2] && sh[0][3] && sh[1][2] && sh[1][3] && sh[2][3] &&
+          slab[static_cast<std::size_t>(tmin)] == k32) {
+        ++out.num_tetrahedra;
+        if (keep_tetrahedra) {
+          std::array<int, 4> s{t[0], t[1], t[2], t[3]};
+          std::sort(s.begin(), s.end());
+          out.tetrahedra.push_back(s);
+        }
+      }
+      for (int j = 0; j < 4; ++j) {
+        const int nj = it->neighbor(j)->info();
+        if (nj >= 0 && nj < ci)
+          continue;
+        int f[3], m = 0;
+        for (int x = 0; x < 4; ++x)
+          if (x != j)
+            f[m++] = x;
+        if (!(sh[f[0]][f[1]] && sh[f[0]][f[2]] && sh[f[1]][f[2]]))
+          continue;
+        const int fmin = std::min(std::min(t[f[0]], t[f[1]]), t[f[2]]);
+        if (slab[static_cast<std::size_t>(fmin)] == k32)
+          out.triangles.push_back({t[f[0]], t[f[1]], t[f[2]]});
+      }
+    }
+  }
+  out.dimension = 3;
+  for (const auto& b : bands)
+    visited_total += b.visited;
+  if (std::getenv("PCL_LOOPS_DEBUG"))
+    std::fprintf(stderr, "  blocks: %zu, rounds %zu, cells around own edges %zu, ball searches %zu (%zu points tested, %zu exactly), facets by pencil %zu of %zu, kd nodes %zu\n",
+                 nb, stats ? stats->rounds : 0, n_relevant, n_queries, n_exact, n_ring, n_pencil_ok, n_pencil, visited_total);
+  return true;
+}
+
+} // namespace detail
+} // namespace pcl_loops
