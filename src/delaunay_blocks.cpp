@@ -40,6 +40,16 @@ dist(const std::array<double, 3>& a, const std::array<double, 3>& b)
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+/** The indices in a cell of facet j's vertices (all but j). */
+inline void
+facetOf(int j, int* f)
+{
+  int m = 0;
+  for (int x = 0; x < 4; ++x)
+    if (x != j)
+      f[m++] = x;
+}
+
 /** A kd-tree over all points for ball queries (leaves of up to 16 points). */
 class PointTree
 {
@@ -224,7 +234,7 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
   out.tetrahedra.clear();
   out.num_tetrahedra = 0;
   const double inf = std::numeric_limits<double>::infinity();
-  std::size_t n_relevant = 0, n_queries = 0, n_pencil = 0, n_pencil_ok = 0, n_exact = 0, n_ring = 0;
+  std::size_t n_relevant = 0, n_queries = 0, n_exact = 0, n_ring = 0;
 
   for (std::size_t k = 0; k < nb; ++k) {
     const double lo = k == 0 ? -inf : cuts[k - 1] - margin;
@@ -237,6 +247,14 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
     auto owned = [&](int a, int b) { return slab[static_cast<std::size_t>(std::min(a, b))] == k32; };
     auto short_edge = [&](int a, int b) {
       return dist(pos[static_cast<std::size_t>(std::min(a, b))], pos[static_cast<std::size_t>(std::max(a, b))]) < d;
+    };
+    // A cell's vertex ids, and which of its edges are shorter than d.
+    auto cell_ids = [&](Delaunay::Cell_handle ch, int* t, bool (*sh)[4]) {
+      for (int j = 0; j < 4; ++j)
+        t[j] = ch->vertex(j)->info();
+      for (int x = 0; x < 4; ++x)
+        for (int y = x + 1; y < 4; ++y)
+          sh[x][y] = sh[y][x] = short_edge(t[x], t[y]);
     };
     Delaunay dt;
     {
@@ -276,8 +294,21 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       c[0] = cc.x();
       c[1] = cc.y();
       c[2] = cc.z();
-      // Slack for the inexact centre and radius (the in-sphere tests are exact).
-      return 1e-7 * (r + d) + 1e-9 * (std::abs(c[0]) + std::abs(c[1]) + std::abs(c[2]));
+      // Slack for the inexact centre and radius (the in-sphere tests are exact): the
+      // centre solves a 3 x 3 system whose condition grows as L^3 / |det| (L the longest
+      // edge); flat cells get slack beyond their radius and are never taken as inside.
+      const auto& q0 = ch->vertex(0)->point();
+      const Kernel::Vector_3 e1 = ch->vertex(1)->point() - q0, e2 = ch->vertex(2)->point() - q0,
+                             e3 = ch->vertex(3)->point() - q0;
+      const double det = std::abs(CGAL::to_double(e1 * CGAL::cross_product(e2, e3)));
+      double l2 = 0;
+      for (int x = 0; x < 4; ++x)
+        for (int y = x + 1; y < 4; ++y)
+          l2 = std::max(l2, CGAL::to_double(CGAL::squared_distance(ch->vertex(x)->point(), ch->vertex(y)->point())));
+      const double l = std::sqrt(l2);
+      const double cond = det > 0 ? l2 * l / det : std::numeric_limits<double>::infinity();
+      return 1e-12 * cond * (r + l) + 1e-7 * (r + d) +
+             1e-9 * (std::abs(c[0]) + std::abs(c[1]) + std::abs(c[2]));
     };
     // Searches the ball of cell ci for points the slab does not have (status 3 -> 1 or 2).
     auto search = [&](int ci) {
@@ -347,71 +378,6 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
         needed[static_cast<std::size_t>(cs[i])] = 1;
       return false;
     };
-    // The pencil test of facet j of cell ch (see above).
-    auto pencil = [&](Delaunay::Cell_handle ch, int j) {
-      int f[3], m = 0;
-      for (int x = 0; x < 4; ++x)
-        if (x != j)
-          f[m++] = x;
-      const Point& a = ch->vertex(f[0])->point();
-      const Point& b = ch->vertex(f[1])->point();
-      const Point& c = ch->vertex(f[2])->point();
-      const Point cs = CGAL::circumcenter(a, b, c);
-      Kernel::Vector_3 nrm = CGAL::cross_product(b - a, c - a);
-      const double nl = std::sqrt(CGAL::to_double(nrm.squared_length()));
-      if (!(nl > 0) || !std::isfinite(nl))
-        return false;
-      nrm = nrm / nl;
-      const double rho2 = CGAL::to_double(CGAL::squared_distance(cs, a));
-      const double rho = std::sqrt(rho2);
-      auto param = [&](Delaunay::Cell_handle x) {
-        const Point cc = CGAL::circumcenter(x->vertex(0)->point(), x->vertex(1)->point(),
-                                            x->vertex(2)->point(), x->vertex(3)->point());
-        return CGAL::to_double((cc - cs) * nrm);
-      };
-      const double t1 = param(ch);
-      double t_lo, t_hi;
-      const auto cn = ch->neighbor(j);
-      if (dt.is_infinite(cn)) {
-        // vertex j is on cell ch's sphere and inside the pencil's balls past it
-        const double sj = CGAL::to_double((ch->vertex(j)->point() - cs) * nrm);
-        if (sj > 0) {
-          t_lo = -inf;
-          t_hi = t1;
-        }
-        else {
-          t_lo = t1;
-          t_hi = inf;
-        }
-      }
-      else {
-        const double t2 = param(cn);
-        t_lo = std::min(t1, t2);
-        t_hi = std::max(t1, t2);
-      }
-      double ts;
-      if (std::isfinite(t_lo) && std::isfinite(t_hi)) {
-        const double w = t_hi - t_lo;
-        if (!(w > 1e-6 * (rho + std::abs(t_lo) + std::abs(t_hi))))
-          return false; // the two balls (nearly) the same: no room to choose
-        ts = std::min(std::max(0.0, t_lo + 0.1 * w), t_hi - 0.1 * w);
-      }
-      else if (std::isfinite(t_lo))
-        ts = std::max(0.0, t_lo + 0.1 * (std::abs(t_lo) + rho));
-      else if (std::isfinite(t_hi))
-        ts = std::min(0.0, t_hi - 0.1 * (std::abs(t_hi) + rho));
-      else
-        return false;
-      const double ctr[3] = {CGAL::to_double(cs.x()) + ts * CGAL::to_double(nrm.x()),
-                             CGAL::to_double(cs.y()) + ts * CGAL::to_double(nrm.y()),
-                             CGAL::to_double(cs.z()) + ts * CGAL::to_double(nrm.z())};
-      const double r = std::sqrt(rho2 + ts * ts);
-      const double eps = 1e-7 * (r + d) + 1e-9 * (std::abs(ctr[0]) + std::abs(ctr[1]) + std::abs(ctr[2]));
-      ++n_pencil;
-      const bool in = std::isfinite(r) && ctr[axis] - r - eps > lo && ctr[axis] + r + eps < hi;
-      n_pencil_ok += in;
-      return in;
-    };
     for (;;) {
       if (stats)
         ++stats->rounds;
@@ -449,13 +415,9 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       bool all_certified = true;
       for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
         int t[4];
-        for (int j = 0; j < 4; ++j)
-          t[j] = it->vertex(j)->info();
-        const int ci = it->info();
         bool sh[4][4];
-        for (int x = 0; x < 4; ++x)
-          for (int y = x + 1; y < 4; ++y)
-            sh[x][y] = sh[y][x] = short_edge(t[x], t[y]);
+        cell_ids(it, t, sh);
+        const int ci = it->info();
         for (int x = 0; x < 4; ++x)
           for (int y = x + 1; y < 4; ++y)
             if (sh[x][y] && owned(t[x], t[y]))
@@ -464,17 +426,14 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
         const bool all6 = sh[0][1] && sh[0][2] && sh[0][3] && sh[1][2] && sh[1][3] && sh[2][3];
         if (all6 && slab[static_cast<std::size_t>(tmin)] == k32 && !settle(&ci, 1))
           all_certified = false;
-        // Facets, each once (from its cell of smaller index, or its only finite one). A
-        // facet is Delaunay when a ball of its pencil between its two cells' balls lies
-        // inside the slab's range; then so are its edges.
+        // Facets, each once (from its cell of smaller index, or its only finite one): a
+        // facet of a cell shown Delaunay is Delaunay, and so are its edges.
         for (int j = 0; j < 4; ++j) {
           const int nj = it->neighbor(j)->info();
           if (nj >= 0 && nj < ci)
             continue;
-          int f[3], m = 0;
-          for (int x = 0; x < 4; ++x)
-            if (x != j)
-              f[m++] = x;
+          int f[3];
+          facetOf(j, f);
           bool own_edge = false;
           for (int x = 0; x < 3; ++x)
             for (int y = x + 1; y < 3; ++y)
@@ -482,7 +441,7 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
           if (!own_edge)
             continue; // neither an own triangle (its smallest vertex's edges) nor own edges
           const bool cert = status[static_cast<std::size_t>(ci)] == 1 ||
-                            (nj >= 0 && status[static_cast<std::size_t>(nj)] == 1) || pencil(it, j);
+                            (nj >= 0 && status[static_cast<std::size_t>(nj)] == 1);
           if (cert)
             for (int x = 0; x < 3; ++x)
               for (int y = x + 1; y < 3; ++y)
@@ -559,13 +518,9 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
     }
     for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
       int t[4];
-      for (int j = 0; j < 4; ++j)
-        t[j] = it->vertex(j)->info();
-      const int ci = it->info();
       bool sh[4][4];
-      for (int x = 0; x < 4; ++x)
-        for (int y = x + 1; y < 4; ++y)
-          sh[x][y] = sh[y][x] = short_edge(t[x], t[y]);
+      cell_ids(it, t, sh);
+      const int ci = it->info();
       const int tmin = std::min(std::min(t[0], t[1]), std::min(t[2], t[3]));
       if (sh[0][1] && sh[0][2] && sh[0][3] && sh[1][2] && sh[1][3] && sh[2][3] &&
           slab[static_cast<std::size_t>(tmin)] == k32) {
@@ -580,10 +535,8 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
         const int nj = it->neighbor(j)->info();
         if (nj >= 0 && nj < ci)
           continue;
-        int f[3], m = 0;
-        for (int x = 0; x < 4; ++x)
-          if (x != j)
-            f[m++] = x;
+        int f[3];
+        facetOf(j, f);
         if (!(sh[f[0]][f[1]] && sh[f[0]][f[2]] && sh[f[1]][f[2]]))
           continue;
         const int fmin = std::min(std::min(t[f[0]], t[f[1]]), t[f[2]]);
@@ -596,8 +549,8 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
   for (const auto& b : bands)
     visited_total += b.visited;
   if (std::getenv("PCL_LOOPS_DEBUG"))
-    std::fprintf(stderr, "  blocks: %zu, rounds %zu, cells around own edges %zu, ball searches %zu (%zu points tested, %zu exactly), facets by pencil %zu of %zu, kd nodes %zu\n",
-                 nb, stats ? stats->rounds : 0, n_relevant, n_queries, n_exact, n_ring, n_pencil_ok, n_pencil, visited_total);
+    std::fprintf(stderr, "  blocks: %zu, rounds %zu, cells around own edges %zu, ball searches %zu (%zu points tested, %zu exactly), kd nodes %zu\n",
+                 nb, stats ? stats->rounds : 0, n_relevant, n_queries, n_exact, n_ring, visited_total);
   return true;
 }
 
