@@ -229,6 +229,10 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
   }
   std::size_t visited_total = 0;
   std::vector<int> added(n, -1); // slab that added the point past its range
+  std::vector<std::size_t> owners_in(nb, 0);
+  for (std::size_t v = 0; v < n; ++v)
+    ++owners_in[slab[v]];
+  std::size_t owners_done = 0;
   out.edges.clear();
   out.triangles.clear();
   out.tetrahedra.clear();
@@ -275,16 +279,10 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       out.num_tetrahedra = 0;
       return false;
     }
-    struct EdgeEntry
-    {
-      int a, b, cell;
-    };
     // Cell status: 0 not looked at, 1 empty ball (shown), 2 ball holds other points
     // (their ids in conflicts), 3 ball reaches past the slab's range, not searched yet.
     std::vector<char> status;
-    std::vector<Delaunay::Cell_handle> handle;
     std::vector<std::pair<int, int>> conflicts; // (cell, point)
-    std::vector<EdgeEntry> edge_entries;
     std::vector<char> needed;
     std::vector<int> to_add;
     auto ball_of = [&](Delaunay::Cell_handle ch, double* c, double& r) {
@@ -311,8 +309,8 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
              1e-9 * (std::abs(c[0]) + std::abs(c[1]) + std::abs(c[2]));
     };
     // Searches the ball of cell ci for points the slab does not have (status 3 -> 1 or 2).
-    auto search = [&](int ci) {
-      const auto ch = handle[static_cast<std::size_t>(ci)];
+    auto search = [&](Delaunay::Cell_handle ch) {
+      const int ci = ch->info();
       double c[3], r;
       const double eps = ball_of(ch, c, r);
       const Point& p0 = ch->vertex(0)->point();
@@ -355,28 +353,56 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
     // A simplex with cells cs around it: shown Delaunay when one of them has an empty
     // ball (searched in order of radius, smallest first); otherwise those cells' points
     // are to be added.
-    std::vector<std::pair<double, int>> order;
-    auto settle = [&](const int* cs, std::size_t m) {
+    std::vector<std::pair<double, Delaunay::Cell_handle>> order;
+    auto settle = [&](const Delaunay::Cell_handle* cs, std::size_t m) {
       order.clear();
       for (std::size_t i = 0; i < m; ++i) {
-        const char s = status[static_cast<std::size_t>(cs[i])];
+        const char s = status[static_cast<std::size_t>(cs[i]->info())];
         if (s == 1)
           return true;
         if (s == 3) {
           double c[3], r;
-          ball_of(handle[static_cast<std::size_t>(cs[i])], c, r);
+          ball_of(cs[i], c, r);
           order.emplace_back(r, cs[i]);
         }
       }
-      std::sort(order.begin(), order.end());
+      std::sort(order.begin(), order.end(),
+                [](const auto& x, const auto& y) { return x.first < y.first; });
       for (const auto& o : order) {
         search(o.second);
-        if (status[static_cast<std::size_t>(o.second)] == 1)
+        if (status[static_cast<std::size_t>(o.second->info())] == 1)
           return true;
       }
       for (std::size_t i = 0; i < m; ++i)
-        needed[static_cast<std::size_t>(cs[i])] = 1;
+        needed[static_cast<std::size_t>(cs[i]->info())] = 1;
       return false;
+    };
+    // The slab's own short edges (smallest end in the slab) with the finite cells around
+    // each: f(a, b, cells, count).
+    std::vector<Delaunay::Edge> incident;
+    std::vector<Delaunay::Cell_handle> around;
+    auto for_own_edges = [&](auto&& f) {
+      for (auto vh = dt.finite_vertices_begin(); vh != dt.finite_vertices_end(); ++vh) {
+        const int a = vh->info();
+        if (slab[static_cast<std::size_t>(a)] != k32)
+          continue;
+        incident.clear();
+        dt.finite_incident_edges(vh, std::back_inserter(incident));
+        for (const auto& e : incident) {
+          const int u = e.first->vertex(e.second)->info(), w = e.first->vertex(e.third)->info();
+          const int b = u == a ? w : u;
+          if (b < a || !short_edge(a, b))
+            continue;
+          around.clear();
+          auto cc = dt.incident_cells(e);
+          const auto first = cc;
+          do {
+            if (!dt.is_infinite(cc))
+              around.push_back(cc);
+          } while (++cc != first);
+          f(a, b, around.data(), around.size());
+        }
+      }
     };
     for (;;) {
       if (stats)
@@ -384,15 +410,11 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       int cells = 0;
       for (auto it = dt.all_cells_begin(); it != dt.all_cells_end(); ++it)
         it->info() = -1;
-      handle.clear();
-      for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
+      for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it)
         it->info() = cells++;
-        handle.push_back(it);
-      }
       status.assign(static_cast<std::size_t>(cells), 0);
       needed.assign(static_cast<std::size_t>(cells), 0);
       conflicts.clear();
-      edge_entries.clear();
       // 1. The tetrahedra around the slab's own short edges whose balls lie inside the
       //    slab's range (empty: the triangulation holds every point there).
       for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
@@ -418,65 +440,35 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
         bool sh[4][4];
         cell_ids(it, t, sh);
         const int ci = it->info();
-        for (int x = 0; x < 4; ++x)
-          for (int y = x + 1; y < 4; ++y)
-            if (sh[x][y] && owned(t[x], t[y]))
-              edge_entries.push_back({std::min(t[x], t[y]), std::max(t[x], t[y]), ci});
         const int tmin = std::min(std::min(t[0], t[1]), std::min(t[2], t[3]));
         const bool all6 = sh[0][1] && sh[0][2] && sh[0][3] && sh[1][2] && sh[1][3] && sh[2][3];
-        if (all6 && slab[static_cast<std::size_t>(tmin)] == k32 && !settle(&ci, 1))
+        const Delaunay::Cell_handle self = it;
+        if (all6 && slab[static_cast<std::size_t>(tmin)] == k32 && !settle(&self, 1))
           all_certified = false;
-        // Facets, each once (from its cell of smaller index, or its only finite one): a
-        // facet of a cell shown Delaunay is Delaunay, and so are its edges.
+        // The own triangles, each once (from its cell of smaller index, or its only
+        // finite one).
         for (int j = 0; j < 4; ++j) {
-          const int nj = it->neighbor(j)->info();
+          const auto nbh = it->neighbor(j);
+          const int nj = nbh->info();
           if (nj >= 0 && nj < ci)
             continue;
           int f[3];
           facetOf(j, f);
-          bool own_edge = false;
-          for (int x = 0; x < 3; ++x)
-            for (int y = x + 1; y < 3; ++y)
-              own_edge = own_edge || (sh[f[x]][f[y]] && owned(t[f[x]], t[f[y]]));
-          if (!own_edge)
-            continue; // neither an own triangle (its smallest vertex's edges) nor own edges
-          const bool cert = status[static_cast<std::size_t>(ci)] == 1 ||
-                            (nj >= 0 && status[static_cast<std::size_t>(nj)] == 1);
-          if (cert)
-            for (int x = 0; x < 3; ++x)
-              for (int y = x + 1; y < 3; ++y)
-                if (sh[f[x]][f[y]] && owned(t[f[x]], t[f[y]]))
-                  edge_entries.push_back({std::min(t[f[x]], t[f[y]]), std::max(t[f[x]], t[f[y]]), -1});
           if (!(sh[f[0]][f[1]] && sh[f[0]][f[2]] && sh[f[1]][f[2]]))
             continue;
           const int fmin = std::min(std::min(t[f[0]], t[f[1]]), t[f[2]]);
-          if (slab[static_cast<std::size_t>(fmin)] != k32 || cert)
+          if (slab[static_cast<std::size_t>(fmin)] != k32)
             continue;
-          const int cs[2] = {ci, nj};
+          const Delaunay::Cell_handle cs[2] = {it, nbh};
           if (!settle(cs, nj >= 0 ? 2 : 1))
             all_certified = false;
         }
       }
-      std::sort(edge_entries.begin(), edge_entries.end(), [](const EdgeEntry& x, const EdgeEntry& y) {
-        return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.cell < y.cell);
-      });
-      std::vector<int> cs;
-      for (std::size_t i = 0; i < edge_entries.size();) {
-        std::size_t j = i;
-        cs.clear();
-        bool by_facet = false;
-        while (j < edge_entries.size() && edge_entries[j].a == edge_entries[i].a &&
-               edge_entries[j].b == edge_entries[i].b) {
-          if (edge_entries[j].cell < 0)
-            by_facet = true;
-          else
-            cs.push_back(edge_entries[j].cell);
-          ++j;
-        }
-        if (!by_facet && !settle(cs.data(), cs.size()))
+      // The own edges, with every finite cell around each.
+      for_own_edges([&](int, int, const Delaunay::Cell_handle* cs, std::size_t m) {
+        if (!settle(cs, m))
           all_certified = false;
-        i = j;
-      }
+      });
       if (all_certified)
         break;
       to_add.clear();
@@ -507,15 +499,9 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
     if (stats)
       stats->largest_block = std::max<std::size_t>(stats->largest_block, dt.number_of_vertices());
     // 3. The slab's simplices, all certified now.
-    for (std::size_t i = 0; i < edge_entries.size();) {
-      std::size_t j = i;
-      while (j < edge_entries.size() && edge_entries[j].a == edge_entries[i].a &&
-             edge_entries[j].b == edge_entries[i].b)
-        ++j;
-      const int a = edge_entries[i].a, b = edge_entries[i].b;
+    for_own_edges([&](int a, int b, const Delaunay::Cell_handle*, std::size_t) {
       out.edges.push_back({a, b, dist(pos[static_cast<std::size_t>(a)], pos[static_cast<std::size_t>(b)])});
-      i = j;
-    }
+    });
     for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
       int t[4];
       bool sh[4][4];
@@ -544,6 +530,19 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
           out.triangles.push_back({t[f[0]], t[f[1]], t[f[2]]});
       }
     }
+    // The arrays grow to their projected size at once (the slabs hold equal counts), not
+    // by doubling: doubling would leave up to half of them unused at the peak.
+    owners_done += owners_in[k];
+    auto grow = [&](auto& v) {
+      const double projected = static_cast<double>(v.size()) * static_cast<double>(n) /
+                               static_cast<double>(std::max<std::size_t>(1, owners_done));
+      if (k + 1 < nb && projected * 1.02 > static_cast<double>(v.capacity()))
+        v.reserve(static_cast<std::size_t>(projected * 1.04) + 16);
+    };
+    grow(out.edges);
+    grow(out.triangles);
+    if (keep_tetrahedra)
+      grow(out.tetrahedra);
   }
   out.dimension = 3;
   for (const auto& b : bands)
