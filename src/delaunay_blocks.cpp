@@ -404,6 +404,36 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
         }
       }
     };
+    // The slab's own tetrahedra of K_d, tet(cell, vertex ids), and own triangles of K_d,
+    // each once (from its cell of smaller index, or its only finite one),
+    // tri(its finite cells, count, vertex ids); the cells must be numbered (info).
+    auto for_own_cells = [&](auto&& tet, auto&& tri) {
+      for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
+        int t[4];
+        bool sh[4][4];
+        cell_ids(it, t, sh);
+        const int ci = it->info();
+        const int tmin = std::min(std::min(t[0], t[1]), std::min(t[2], t[3]));
+        if (sh[0][1] && sh[0][2] && sh[0][3] && sh[1][2] && sh[1][3] && sh[2][3] &&
+            slab[static_cast<std::size_t>(tmin)] == k32)
+          tet(Delaunay::Cell_handle(it), t);
+        for (int j = 0; j < 4; ++j) {
+          const auto nbh = it->neighbor(j);
+          const int nj = nbh->info();
+          if (nj >= 0 && nj < ci)
+            continue;
+          int f[3];
+          facetOf(j, f);
+          if (!(sh[f[0]][f[1]] && sh[f[0]][f[2]] && sh[f[1]][f[2]]))
+            continue;
+          const int v[3] = {t[f[0]], t[f[1]], t[f[2]]};
+          if (slab[static_cast<std::size_t>(std::min(std::min(v[0], v[1]), v[2]))] != k32)
+            continue;
+          const Delaunay::Cell_handle cs[2] = {it, nbh};
+          tri(cs, nj >= 0 ? std::size_t(2) : std::size_t(1), v);
+        }
+      }
+    };
     for (;;) {
       if (stats)
         ++stats->rounds;
@@ -435,35 +465,15 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       }
       // 2. The slab's simplices of K_d without such a tetrahedron around them.
       bool all_certified = true;
-      for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
-        int t[4];
-        bool sh[4][4];
-        cell_ids(it, t, sh);
-        const int ci = it->info();
-        const int tmin = std::min(std::min(t[0], t[1]), std::min(t[2], t[3]));
-        const bool all6 = sh[0][1] && sh[0][2] && sh[0][3] && sh[1][2] && sh[1][3] && sh[2][3];
-        const Delaunay::Cell_handle self = it;
-        if (all6 && slab[static_cast<std::size_t>(tmin)] == k32 && !settle(&self, 1))
-          all_certified = false;
-        // The own triangles, each once (from its cell of smaller index, or its only
-        // finite one).
-        for (int j = 0; j < 4; ++j) {
-          const auto nbh = it->neighbor(j);
-          const int nj = nbh->info();
-          if (nj >= 0 && nj < ci)
-            continue;
-          int f[3];
-          facetOf(j, f);
-          if (!(sh[f[0]][f[1]] && sh[f[0]][f[2]] && sh[f[1]][f[2]]))
-            continue;
-          const int fmin = std::min(std::min(t[f[0]], t[f[1]]), t[f[2]]);
-          if (slab[static_cast<std::size_t>(fmin)] != k32)
-            continue;
-          const Delaunay::Cell_handle cs[2] = {it, nbh};
-          if (!settle(cs, nj >= 0 ? 2 : 1))
-            all_certified = false;
-        }
-      }
+      for_own_cells(
+          [&](Delaunay::Cell_handle ch, const int*) {
+            if (!settle(&ch, 1))
+              all_certified = false;
+          },
+          [&](const Delaunay::Cell_handle* cs, std::size_t m, const int*) {
+            if (!settle(cs, m))
+              all_certified = false;
+          });
       // The own edges, with every finite cell around each.
       for_own_edges([&](int, int, const Delaunay::Cell_handle* cs, std::size_t m) {
         if (!settle(cs, m))
@@ -502,34 +512,18 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
     for_own_edges([&](int a, int b, const Delaunay::Cell_handle*, std::size_t) {
       out.edges.push_back({a, b, dist(pos[static_cast<std::size_t>(a)], pos[static_cast<std::size_t>(b)])});
     });
-    for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
-      int t[4];
-      bool sh[4][4];
-      cell_ids(it, t, sh);
-      const int ci = it->info();
-      const int tmin = std::min(std::min(t[0], t[1]), std::min(t[2], t[3]));
-      if (sh[0][1] && sh[0][2] && sh[0][3] && sh[1][2] && sh[1][3] && sh[2][3] &&
-          slab[static_cast<std::size_t>(tmin)] == k32) {
-        ++out.num_tetrahedra;
-        if (keep_tetrahedra) {
-          std::array<int, 4> s{t[0], t[1], t[2], t[3]};
-          std::sort(s.begin(), s.end());
-          out.tetrahedra.push_back(s);
-        }
-      }
-      for (int j = 0; j < 4; ++j) {
-        const int nj = it->neighbor(j)->info();
-        if (nj >= 0 && nj < ci)
-          continue;
-        int f[3];
-        facetOf(j, f);
-        if (!(sh[f[0]][f[1]] && sh[f[0]][f[2]] && sh[f[1]][f[2]]))
-          continue;
-        const int fmin = std::min(std::min(t[f[0]], t[f[1]]), t[f[2]]);
-        if (slab[static_cast<std::size_t>(fmin)] == k32)
-          out.triangles.push_back({t[f[0]], t[f[1]], t[f[2]]});
-      }
-    }
+    for_own_cells(
+        [&](Delaunay::Cell_handle, const int* t) {
+          ++out.num_tetrahedra;
+          if (keep_tetrahedra) {
+            std::array<int, 4> q{t[0], t[1], t[2], t[3]};
+            std::sort(q.begin(), q.end());
+            out.tetrahedra.push_back(q);
+          }
+        },
+        [&](const Delaunay::Cell_handle*, std::size_t, const int* v) {
+          out.triangles.push_back({v[0], v[1], v[2]});
+        });
     // The arrays grow to their projected size at once (the slabs hold equal counts), not
     // by doubling: doubling would leave up to half of them unused at the peak.
     owners_done += owners_in[k];
