@@ -75,7 +75,8 @@ printHelp(std::ostream& out)
          "                          (implied by --auto-d, --min-persistence, --barcode)\n"
          "  --barcode FILE.png      write the barcode plot (H0 components, H1 bars, d)\n"
          "  --max-memory MB         refuse clouds whose complex would need more (default:\n"
-         "                          3/4 of the available memory)\n"
+         "                          3/4 of the available memory); with d given, clouds that\n"
+         "                          fit only in slabs (--block-points) get slabs instead\n"
          "  --block-points N        triangulate clouds of more than N points in slabs of\n"
          "                          about N (the same complex, the triangulation's memory\n"
          "                          bounded by a slab's, several times slower; not with\n"
@@ -663,6 +664,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   j["parameters"]["min_persistence"] = min_persistence;
   j["parameters"]["block_points"] = static_cast<std::size_t>(block_points);
   j["complex"]["slabs"] = refine.getStats().blocks;
+  j["complex"]["slab_points"] = refine.getUsedBlockPoints();
   // The default budget depends on the machine's free memory: reported as such, so that the
   // report stays byte-identical across runs (--no-timings).
   j["parameters"]["max_memory_mib"] =

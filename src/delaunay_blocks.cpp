@@ -318,6 +318,11 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       const Point& p2 = ch->vertex(2)->point();
       const Point& p3 = ch->vertex(3)->point();
       bool empty = true;
+      // Inside or on the sphere, exactly: CGAL's oriented in-sphere test (its kernel's
+      // static filter is much faster than the bounded-side test's) with the cell's sign.
+      const CGAL::Orientation orient = CGAL::orientation(p0, p1, p2, p3);
+      const CGAL::Oriented_side outside =
+          orient == CGAL::POSITIVE ? CGAL::ON_NEGATIVE_SIDE : CGAL::ON_POSITIVE_SIDE;
       auto test = [&](int q) {
         if (local(q))
           return;
@@ -328,8 +333,11 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
         ++n_exact;
         n_ring += !(dq < r - eps);
         if (dq < r - eps ||
-            CGAL::side_of_bounded_sphere(p0, p1, p2, p3, Point(pq[0], pq[1], pq[2])) !=
-                CGAL::ON_UNBOUNDED_SIDE) {
+            (orient == CGAL::COPLANAR
+                 ? CGAL::side_of_bounded_sphere(p0, p1, p2, p3, Point(pq[0], pq[1], pq[2])) !=
+                       CGAL::ON_UNBOUNDED_SIDE
+                 : CGAL::side_of_oriented_sphere(p0, p1, p2, p3, Point(pq[0], pq[1], pq[2])) !=
+                       outside)) {
           conflicts.emplace_back(ci, q);
           empty = false;
         }

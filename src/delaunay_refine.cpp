@@ -23,10 +23,11 @@ estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_point
   // at d = 8 x spacing), and for the whole complex its edges, triangles, tetrahedra and
   // reduction (about 1.2 KB more).
   // In slabs (block_points > 0) the triangulation holds the largest slab with its
-  // neighbourhood (taken as twice the slab) at a time, and a kd-tree and marks for all.
+  // neighbourhood and the points added to it (taken as 1.5 slabs: 1.1-1.3 on the bench's
+  // torus, up to 2.2 on its mug) at a time, and a kd-tree and marks for all.
   const double n = static_cast<double>(num_points);
   const bool slabs = block_points > 0 && !full && static_cast<double>(block_points) < n;
-  const double triangulated = slabs ? std::min(n, 2.0 * static_cast<double>(block_points)) : n;
+  const double triangulated = slabs ? std::min(n, 1.5 * static_cast<double>(block_points)) : n;
   const double bytes = 1600.0 * triangulated + (600.0 + (full ? 1200.0 : 0.0) + (slabs ? 64.0 : 0.0)) * n +
                        16.0 * 1024 * 1024;
   return bytes >= 1.8e19 ? static_cast<std::size_t>(-1) : static_cast<std::size_t>(bytes);

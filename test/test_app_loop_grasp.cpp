@@ -561,9 +561,12 @@ TEST_F(AppTest, BlockPointsGiveTheSameReport)
   EXPECT_EQ(jb["parameters"]["block_points"], 1000);
   EXPECT_EQ(ja["complex"]["slabs"], 0);
   EXPECT_GE(jb["complex"]["slabs"].get<int>(), 2);
+  EXPECT_EQ(ja["complex"]["slab_points"], 0);
+  EXPECT_EQ(jb["complex"]["slab_points"], 1000);
   for (auto* j : {&ja, &jb}) {
     (*j)["parameters"].erase("block_points");
     (*j)["complex"].erase("slabs");
+    (*j)["complex"].erase("slab_points");
   }
   EXPECT_EQ(ja["complex"], jb["complex"]);
   EXPECT_EQ(ja["loops"], jb["loops"]);

@@ -225,3 +225,43 @@ TEST(DelaunayBlocks, DelaunayRefineWithSlabsGivesTheSameLoops)
   EXPECT_EQ(la, lb);
   EXPECT_EQ(lb.size(), 2u);
 }
+
+TEST(DelaunayBlocks, MemoryLimitChoosesSlabsWhenOneTriangulationWouldNotFit)
+{
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  const std::size_t n = 60000;
+  const auto pts = test::sampleTorus(1.0, 0.3, n, 21);
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (const auto& p : pts)
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(p[0]), static_cast<float>(p[1]),
+                                   static_cast<float>(p[2])));
+  const double d = 3 * meanNearestNeighbourDistance(pts);
+  DelaunayRefine<pcl::PointXYZ> refine;
+  refine.setInputCloud(cloud);
+  refine.setMaxEdgeLength(d);
+  LoopComplex whole, slabs;
+  ASSERT_TRUE(refine.compute(whole)) << refine.getLastError();
+  EXPECT_EQ(refine.getUsedBlockPoints(), 0u);
+  EXPECT_EQ(refine.getStats().blocks, 0u);
+  // A limit one triangulation exceeds but slabs of n / 2 points fit: slabs of n / 2.
+  ASSERT_GT(estimateComplexMemory(n, false), estimateComplexMemory(n, false, n / 2));
+  refine.setMemoryLimit(estimateComplexMemory(n, false, n / 2));
+  ASSERT_TRUE(refine.compute(slabs)) << refine.getLastError();
+  EXPECT_EQ(refine.getUsedBlockPoints(), n / 2);
+  EXPECT_GE(refine.getStats().blocks, 2u);
+  EXPECT_EQ(whole.triangles, slabs.triangles);
+  EXPECT_EQ(whole.tetrahedra, slabs.tetrahedra);
+  EXPECT_EQ(whole.edges.size(), slabs.edges.size());
+  EXPECT_EQ(whole.adjacency_edges, slabs.adjacency_edges);
+  // A limit that not even slabs of 20,000 points meet: refused as before, nothing built.
+  refine.setMemoryLimit(estimateComplexMemory(n, false, 20000) - 1);
+  EXPECT_FALSE(refine.compute(slabs));
+  EXPECT_NE(refine.getLastError().find("over the memory limit"), std::string::npos);
+  EXPECT_EQ(slabs.numVertices(), 0u);
+  EXPECT_EQ(refine.getUsedBlockPoints(), 0u);
+  // Auto d needs the whole complex: no slabs for it.
+  refine.setMemoryLimit(estimateComplexMemory(n, false, n / 2));
+  refine.setComputePersistence(true);
+  EXPECT_FALSE(refine.compute(slabs));
+  EXPECT_NE(refine.getLastError().find("over the memory limit"), std::string::npos);
+}

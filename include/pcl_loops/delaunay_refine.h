@@ -28,7 +28,7 @@ using FiltrationPersistenceConstPtr = std::shared_ptr<const FiltrationPersistenc
  *  CGAL's triangulation (about 1.4 KB per point measured on surface samples, 14-17
  *  tetrahedra per vertex) plus the flat arrays of K_d; \a full adds the whole Delaunay
  *  complex kept for persistence (auto d); \a block_points > 0 counts the triangulation
- *  of twice that many points only (DelaunayRefine::setBlockPoints). An estimate for
+ *  of 1.5 times that many points only (DelaunayRefine::setBlockPoints). An estimate for
  *  refusing hopeless inputs before the work, not a bound. */
 PCL_LOOPS_EXPORTS std::size_t
 estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_points = 0);
@@ -126,7 +126,9 @@ public:
   }
 
   /** \brief Refuse (with a clear error, before the triangulation) inputs whose
-   *  estimated memory (estimateComplexMemory()) exceeds \a bytes; 0 = no limit. */
+   *  estimated memory (estimateComplexMemory()) exceeds \a bytes; 0 = no limit. With d
+   *  given, clouds that fit only in slabs are triangulated in slabs instead (see
+   *  setBlockPoints()). */
   inline void
   setMemoryLimit(std::size_t bytes)
   {
@@ -144,7 +146,9 @@ public:
    *  point, is then bounded by the largest slab's instead of the whole cloud's, at
    *  several times the stage's time (bench/README.md, "Slabs"). For clouds too large to
    *  triangulate at once; not used with auto d or setComputePersistence(), which need
-   *  the whole Delaunay complex. */
+   *  the whole Delaunay complex. With 0 and a memory limit (setMemoryLimit) that one
+   *  triangulation would exceed, slabs are chosen by themselves: the largest of n / 2,
+   *  n / 4, ... (at least 20,000 points) whose estimate fits (getUsedBlockPoints()). */
   inline void
   setBlockPoints(std::size_t points)
   {
@@ -154,6 +158,13 @@ public:
   getBlockPoints() const
   {
     return block_points_;
+  }
+  /** \brief The slab size of the last compute(): the given one, the one chosen for the
+   *  memory limit, or 0 (one triangulation; also when the slabs fell back to one). */
+  inline std::size_t
+  getUsedBlockPoints() const
+  {
+    return stats_.blocks > 0 ? used_block_points_ : 0;
   }
 
   /** \brief The d of the last compute(): the given one, or the automatic choice. */
@@ -216,6 +227,7 @@ protected:
   AutoDOptions auto_options_;
   std::size_t memory_limit_ = 0;
   std::size_t block_points_ = 0;
+  std::size_t used_block_points_ = 0;
   double used_d_ = 0.0;
   AutoDResult auto_result_;
   FiltrationPersistenceConstPtr persistence_;

@@ -59,11 +59,24 @@ pcl_loops::DelaunayRefine<PointT>::compute(LoopComplex& complex)
     xyz[3 * i + 2] = (*input_)[i].z;
   }
   used_d_ = 0.0;
+  stats_ = DelaunayStats();
   auto_result_ = AutoDResult();
   persistence_.reset();
   const bool full = auto_d_ || compute_persistence_;
+  used_block_points_ = full ? 0 : block_points_;
   if (memory_limit_ > 0) {
-    const std::size_t need = estimateComplexMemory(indices_->size(), full, full ? 0 : block_points_);
+    const std::size_t n_points = indices_->size();
+    std::size_t need = estimateComplexMemory(n_points, full, used_block_points_);
+    // Too large for one triangulation with d given: slabs, the largest that fit (of at
+    // least kMinAutoSlab points; smaller ones cost too much time for what they save).
+    constexpr std::size_t kMinAutoSlab = 20000;
+    if (need > memory_limit_ && !full && block_points_ == 0)
+      for (std::size_t bp = n_points / 2; bp >= kMinAutoSlab; bp /= 2)
+        if (estimateComplexMemory(n_points, false, bp) <= memory_limit_) {
+          used_block_points_ = bp;
+          need = estimateComplexMemory(n_points, false, bp);
+          break;
+        }
     if (need > memory_limit_) {
       deinitCompute();
       return fail("the complex of " + std::to_string(indices_->size()) +
@@ -76,7 +89,7 @@ pcl_loops::DelaunayRefine<PointT>::compute(LoopComplex& complex)
   bool ok = false;
   if (!full) {
     ok = buildDelaunayComplex(xyz.data(), input_->size(), indices_.get(), max_edge_length_,
-                              complex, &err, keep_tetrahedra_, &stats_, block_points_);
+                              complex, &err, keep_tetrahedra_, &stats_, used_block_points_);
     used_d_ = max_edge_length_;
   }
   else {
