@@ -6,10 +6,12 @@
  * point, any bit pattern: NaN, Inf, 1e38, denormals) else grid points (3 x int8 times
  * 1/64: duplicates, coplanar and collinear sets are frequent), bit 2 keep tetrahedra,
  * bit 3 raw float32 d (else a byte / 256: 0 to 64 grid steps), bit 4 raw minimum
- * diameter (else a byte times 1/64). At most kMaxPoints points.
+ * diameter (else a byte times 1/64), bit 5 slabs of 1 + (a byte after the roots) % 32
+ * points (DelaunayRefine::setBlockPoints). At most kMaxPoints points.
  *
  * Checked: compute() returns false only with a message and an empty output; on success
- * the complex and the loops are consistent (indices in range, closed cycles, finite
+ * with slabs the complex is that of one triangulation, array by array; the complex and
+ * the loops are consistent (indices in range, closed cycles, finite
  * geometry, diameter filter honoured, loops + dropped = rank).
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -34,6 +36,8 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
   const double d = (flags & 8) ? static_cast<double>(in.f32()) : in.byte() / 32.0 / 64.0 * 8;
   const double min_diam = (flags & 16) ? static_cast<double>(in.f32()) : in.byte() / 64.0;
   const int roots = 1 + in.byte() % 64;
+  // Slabs of 1-32 points: the same complex as one triangulation (checked below).
+  const std::size_t block_points = (flags & 32) ? 1 + in.byte() % 32 : 0;
 
   auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   while (cloud->size() < fuzz::kMaxPoints && in.remaining() >= (raw_points ? 12u : 3u)) {
@@ -55,12 +59,26 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
   refine.setInputCloud(cloud);
   refine.setMaxEdgeLength(d);
   refine.setKeepTetrahedra(keep_tets);
+  refine.setBlockPoints(block_points);
   auto complex = std::make_shared<LoopComplex>();
   if (!refine.compute(*complex)) {
     PCL_LOOPS_FUZZ_CHECK(!refine.getLastError().empty(), "DelaunayRefine failed silently");
     PCL_LOOPS_FUZZ_CHECK(complex->numVertices() == 0 && complex->edges.empty(),
                          "failed DelaunayRefine left a complex");
     return 0;
+  }
+  if (block_points > 0) {
+    LoopComplex one;
+    refine.setBlockPoints(0);
+    PCL_LOOPS_FUZZ_CHECK(refine.compute(one), "one triangulation failed where slabs did not");
+    PCL_LOOPS_FUZZ_CHECK(one.triangles == complex->triangles && one.tetrahedra == complex->tetrahedra &&
+                             one.num_tetrahedra == complex->num_tetrahedra &&
+                             one.adjacency_edges == complex->adjacency_edges &&
+                             one.edges.size() == complex->edges.size(),
+                         "slabs gave another complex than one triangulation");
+    for (std::size_t e = 0; e < one.edges.size(); ++e)
+      PCL_LOOPS_FUZZ_CHECK(one.edges[e].u == complex->edges[e].u && one.edges[e].v == complex->edges[e].v,
+                           "slabs gave another edge than one triangulation");
   }
   const int nv = static_cast<int>(complex->numVertices());
   PCL_LOOPS_FUZZ_CHECK(complex->numVertices() <= cloud->size(), "more vertices than points");

@@ -91,7 +91,8 @@ def load_cloud():
 def refine_loops():
     t = "fuzz_refine_loops"
     pts = torus()
-    # flags: bit0 exact, bit1 raw points, bit2 keep tets, bit3 raw d, bit4 raw min diam.
+    # flags: bit0 exact, bit1 raw points, bit2 keep tets, bit3 raw d, bit4 raw min diam,
+    # bit5 slabs.
     raw = b"".join(struct.pack("<3f", *p) for p in pts)
     put(t, "torus_raw_exact", bytes([1 | 2 | 8 | 16]) + struct.pack("<f", 0.03)
         + struct.pack("<f", 0.0) + bytes([7]) + raw)
@@ -115,6 +116,11 @@ def refine_loops():
     put(t, "tiny_raw", bytes([1 | 2 | 8]) + struct.pack("<f", 1e-29) + bytes([0, 1]) + b"".join(
         struct.pack("<3f", 1e-30 * x, 1e-30 * y, 1e-30 * z) for (x, y, z) in pts[:40]))
     put(t, "negative_d", bytes([1 | 8]) + struct.pack("<f", -1.0) + bytes([0, 1]) + grid[:30])
+    # bit5: slabs of 1 + byte % 32 points (the byte after the roots), checked against one
+    # triangulation.
+    put(t, "torus_grid_slabs", bytes([1 | 4 | 32]) + bytes([40, 0, 5, 24]) + grid)
+    put(t, "torus_raw_slabs", bytes([1 | 2 | 8 | 16 | 32]) + struct.pack("<f", 0.03)
+        + struct.pack("<f", 0.0) + bytes([7, 40]) + raw)
 
 
 def hand_file():
