@@ -99,9 +99,9 @@ printHelp(std::ostream& out)
          "                          loop vertex)\n"
          "  --approximate           approximate loops (landmark roots), for huge clouds\n"
          "  --roots K               landmark roots per component with --approximate (32)\n"
-         "  --threads N             worker threads of the loop search and the slice\n"
-         "                          volumes (0 = all cores, default; the results do not\n"
-         "                          depend on N)\n"
+         "  --threads N             worker threads of the loop search, the slice volumes\n"
+         "                          and the slabs of --block-points (0 = all cores,\n"
+         "                          default; the results do not depend on N)\n"
          "  --json FILE             write the JSON report to FILE ('-': stdout)\n"
          "  --render FILE.png       write a picture: three views, loops coloured\n"
          "  --render-size WxH       picture size in pixels (default 1500x560)\n"
@@ -433,6 +433,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   refine.setComputePersistence(want_persistence);
   refine.setMemoryLimit(static_cast<std::size_t>(max_memory_mb * 1024.0 * 1024.0));
   refine.setBlockPoints(static_cast<std::size_t>(block_points));
+  refine.setNumberOfThreads(static_cast<unsigned>(threads)); // slabs at once
   auto complex = std::make_shared<LoopComplex>();
   const bool ok = refine.compute(*complex);
   const auto t3 = Clock::now();

@@ -310,7 +310,7 @@ main(int argc, char** argv)
   std::string err;
   const auto t0 = Clock::now();
   if (!buildDelaunayComplex(&pts[0][0], pts.size(), nullptr, d, c, &err, true, &ds,
-                            block_points)) {
+                            block_points, static_cast<unsigned>(threads))) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return 3;
   }
@@ -346,7 +346,7 @@ main(int argc, char** argv)
               "\"rss_before_kb\":%ld,\"peak_rss_kb\":%ld,\"peak_above_input_bytes_per_point\":%.1f,"
               "\"delaunay_peak_above_input_bytes_per_point\":%.1f,\"block_points\":%zu,"
               "\"blocks\":%zu,\"largest_block\":%zu,\"block_points_total\":%zu,"
-              "\"block_inserted\":%zu}\n",
+              "\"block_inserted\":%zu,\"block_workers\":%zu}\n",
               shape.c_str(), pts.size(), factor,
               plain ? "plain" : approximate ? "approximate" : "exact", spacing, d,
               c.numVertices(), c.edges.size(), c.triangles.size(), c.num_tetrahedra,
@@ -356,6 +356,6 @@ main(int argc, char** argv)
               c.memoryBytes(), rss0, peak,
               1024.0 * static_cast<double>(peak - rss0) / static_cast<double>(pts.size()),
               1024.0 * static_cast<double>(peak_delaunay - rss0) / static_cast<double>(pts.size()),
-              block_points, ds.blocks, ds.largest_block, ds.block_points_total, ds.block_inserted);
+              block_points, ds.blocks, ds.largest_block, ds.block_points_total, ds.block_inserted, ds.block_workers);
   return 0;
 }

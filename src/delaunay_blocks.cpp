@@ -11,8 +11,12 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <pcl_loops/impl/workers.hpp>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -77,7 +81,6 @@ public:
     stack[top++] = 0;
     while (top > 0) {
       const Node& nd = nodes_[static_cast<std::size_t>(stack[--top])];
-      ++visited;
       if (nd.lo[axis] >= lo && nd.hi[axis] < hi)
         continue;
       double d2 = 0;
@@ -101,8 +104,6 @@ public:
       stack[top++] = nd.right;
     }
   }
-
-  mutable std::size_t visited = 0;
 
 private:
   static constexpr int kLeaf = 16;
@@ -159,6 +160,7 @@ bool
 buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
                       double d,
                       std::size_t block_points,
+                      unsigned threads,
                       bool keep_tetrahedra,
                       LoopComplex& out,
                       BlockStats* stats)
@@ -227,8 +229,6 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
     for (auto& b : ids)
       bands.emplace_back(pos, std::move(b));
   }
-  std::size_t visited_total = 0;
-  std::vector<int> added(n, -1); // slab that added the point past its range
   std::vector<std::size_t> owners_in(nb, 0);
   for (std::size_t v = 0; v < n; ++v)
     ++owners_in[slab[v]];
@@ -238,9 +238,25 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
   out.tetrahedra.clear();
   out.num_tetrahedra = 0;
   const double inf = std::numeric_limits<double>::infinity();
-  std::size_t n_relevant = 0, n_queries = 0, n_exact = 0, n_ring = 0;
+  // Per worker: its counters and its marks of the points added to its slabs.
+  struct alignas(64) Worker
+  {
+    std::vector<int> added; // slab that added the point past its range
+    BlockStats st;
+    std::size_t relevant = 0, queries = 0, tested = 0, exact = 0, spheres = 0, spheres_empty = 0;
+  };
+  const std::size_t workers = std::max<std::size_t>(1, std::min(workerCount(threads), nb));
+  std::vector<Worker> work(workers);
+  std::mutex out_mutex;
+  std::atomic<bool> failed{false};
+  std::atomic<std::size_t> next_slab{0};
 
-  for (std::size_t k = 0; k < nb; ++k) {
+  runWorkers(workers, [&](std::size_t wi) {
+  Worker& me = work[wi];
+  me.added.assign(n, -1);
+  std::vector<int>& added = me.added;
+  LoopComplex mine; // this slab's simplices, appended to out at its end
+  for (std::size_t k = next_slab.fetch_add(1); k < nb && !failed.load(); k = next_slab.fetch_add(1)) {
     const double lo = k == 0 ? -inf : cuts[k - 1] - margin;
     const double hi = k + 1 == nb ? inf : cuts[k] + margin;
     auto local = [&](int v) {
@@ -267,17 +283,12 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
         if (xs[v] >= lo && xs[v] < hi)
           pts.emplace_back(Point(pos[v][0], pos[v][1], pos[v][2]), static_cast<int>(v));
       dt.insert(pts.begin(), pts.end());
-      if (stats) {
-        ++stats->blocks;
-        stats->points_total += pts.size();
-      }
+      ++me.st.blocks;
+      me.st.points_total += pts.size();
     }
     if (dt.dimension() != 3) {
-      out.edges.clear();
-      out.triangles.clear();
-      out.tetrahedra.clear();
-      out.num_tetrahedra = 0;
-      return false;
+      failed = true;
+      return;
     }
     // Cell status: 0 not looked at, 1 empty ball (shown), 2 ball holds other points
     // (their ids in conflicts), 3 ball reaches past the slab's range, not searched yet.
@@ -330,8 +341,8 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
         const double dx = pq[0] - c[0], dy = pq[1] - c[1], dz = pq[2] - c[2];
         const double dq = std::sqrt(dx * dx + dy * dy + dz * dz);
         // Clearly inside (past the slack of the inexact ball), or inside by the exact test.
-        ++n_exact;
-        n_ring += !(dq < r - eps);
+        ++me.tested;
+        me.exact += !(dq < r - eps);
         if (dq < r - eps ||
             (orient == CGAL::COPLANAR
                  ? CGAL::side_of_bounded_sphere(p0, p1, p2, p3, Point(pq[0], pq[1], pq[2])) !=
@@ -342,7 +353,7 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
           empty = false;
         }
       };
-      ++n_queries;
+      ++me.queries;
       if (std::isfinite(r) && std::isfinite(eps))
         for (std::size_t b = 0; b < bands.size(); ++b) {
           const double b_lo = b == 0 ? -inf : ends[b - 1];
@@ -362,7 +373,81 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
     // ball (searched in order of radius, smallest first); otherwise those cells' points
     // are to be added.
     std::vector<std::pair<double, Delaunay::Cell_handle>> order;
-    auto settle = [&](const Delaunay::Cell_handle* cs, std::size_t m) {
+    // An edge (k = 2) or triangle (k = 3) with vertex ids v is Delaunay for the whole
+    // cloud when a sphere through its vertices has no point inside or on it but them
+    // (whatever the perturbation). Tried: about its diametral sphere, made exact as the
+    // sphere through the vertices and one or two points built on it (double precision),
+    // each point of the cloud near it tested with CGAL's exact in-sphere test.
+    auto empty_sphere = [&](const int* v, int k) {
+      const auto& pa = pos[static_cast<std::size_t>(v[0])];
+      const auto& pb = pos[static_cast<std::size_t>(v[1])];
+      const Point a(pa[0], pa[1], pa[2]), b(pb[0], pb[1], pb[2]);
+      Point s0[4];
+      double c[3], r;
+      if (k == 3) {
+        const auto& pc = pos[static_cast<std::size_t>(v[2])];
+        const Point cp(pc[0], pc[1], pc[2]);
+        const Point cs = CGAL::circumcenter(a, b, cp);
+        Kernel::Vector_3 nrm = CGAL::cross_product(b - a, cp - a);
+        const double nl = std::sqrt(CGAL::to_double(nrm.squared_length()));
+        r = std::sqrt(CGAL::to_double(CGAL::squared_distance(cs, a)));
+        if (!(nl > 0) || !std::isfinite(nl) || !std::isfinite(r))
+          return false;
+        s0[0] = a;
+        s0[1] = b;
+        s0[2] = cp;
+        s0[3] = cs + nrm * (r / nl);
+        c[0] = cs.x();
+        c[1] = cs.y();
+        c[2] = cs.z();
+      }
+      else {
+        const Kernel::Vector_3 ab = b - a;
+        const Point mid = CGAL::midpoint(a, b);
+        r = 0.5 * std::sqrt(CGAL::to_double(ab.squared_length()));
+        // two directions square to ab
+        Kernel::Vector_3 u = std::abs(ab.x()) <= std::abs(ab.y()) && std::abs(ab.x()) <= std::abs(ab.z())
+                                 ? CGAL::cross_product(ab, Kernel::Vector_3(1, 0, 0))
+                                 : (std::abs(ab.y()) <= std::abs(ab.z())
+                                        ? CGAL::cross_product(ab, Kernel::Vector_3(0, 1, 0))
+                                        : CGAL::cross_product(ab, Kernel::Vector_3(0, 0, 1)));
+        Kernel::Vector_3 w = CGAL::cross_product(ab, u);
+        const double ul = std::sqrt(CGAL::to_double(u.squared_length()));
+        const double wl = std::sqrt(CGAL::to_double(w.squared_length()));
+        if (!(ul > 0 && wl > 0) || !std::isfinite(r))
+          return false;
+        s0[0] = a;
+        s0[1] = b;
+        s0[2] = mid + u * (r / ul);
+        s0[3] = mid + w * (r / wl);
+        c[0] = mid.x();
+        c[1] = mid.y();
+        c[2] = mid.z();
+      }
+      const CGAL::Orientation o = CGAL::orientation(s0[0], s0[1], s0[2], s0[3]);
+      if (o == CGAL::COPLANAR)
+        return false;
+      const CGAL::Oriented_side outside = o == CGAL::POSITIVE ? CGAL::ON_NEGATIVE_SIDE : CGAL::ON_POSITIVE_SIDE;
+      const double eps = 1e-6 * (r + d) + 1e-9 * (std::abs(c[0]) + std::abs(c[1]) + std::abs(c[2]));
+      bool empty = true;
+      ++me.spheres;
+      for (std::size_t bi = 0; bi < bands.size() && empty; ++bi) {
+        const double b_lo = bi == 0 ? -inf : ends[bi - 1];
+        const double b_hi = bi == ends.size() ? inf : ends[bi];
+        if (b_hi < c[axis] - r - eps || b_lo > c[axis] + r + eps)
+          continue;
+        bands[bi].ball(c, r + eps, axis, inf, inf, [&](int q) {
+          if (!empty || q == v[0] || q == v[1] || (k == 3 && q == v[2]))
+            return;
+          const auto& pq = pos[static_cast<std::size_t>(q)];
+          if (CGAL::side_of_oriented_sphere(s0[0], s0[1], s0[2], s0[3], Point(pq[0], pq[1], pq[2])) != outside)
+            empty = false;
+        });
+      }
+      me.spheres_empty += empty;
+      return empty;
+    };
+    auto settle = [&](const Delaunay::Cell_handle* cs, std::size_t m, const int* v = nullptr, int k = 0) {
       order.clear();
       for (std::size_t i = 0; i < m; ++i) {
         const char s = status[static_cast<std::size_t>(cs[i]->info())];
@@ -374,6 +459,8 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
           order.emplace_back(r, cs[i]);
         }
       }
+      if (k > 0 && empty_sphere(v, k))
+        return true;
       std::sort(order.begin(), order.end(),
                 [](const auto& x, const auto& y) { return x.first < y.first; });
       for (const auto& o : order) {
@@ -443,8 +530,7 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       }
     };
     for (;;) {
-      if (stats)
-        ++stats->rounds;
+      ++me.st.rounds;
       int cells = 0;
       for (auto it = dt.all_cells_begin(); it != dt.all_cells_end(); ++it)
         it->info() = -1;
@@ -465,7 +551,7 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
             relevant = owned(t[x], t[y]) && short_edge(t[x], t[y]);
         if (!relevant)
           continue;
-        ++n_relevant;
+        ++me.relevant;
         double c[3], r;
         const double eps = ball_of(it, c, r);
         status[static_cast<std::size_t>(it->info())] =
@@ -478,13 +564,14 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
             if (!settle(&ch, 1))
               all_certified = false;
           },
-          [&](const Delaunay::Cell_handle* cs, std::size_t m, const int*) {
-            if (!settle(cs, m))
+          [&](const Delaunay::Cell_handle* cs, std::size_t m, const int* v) {
+            if (!settle(cs, m, v, 3))
               all_certified = false;
           });
       // The own edges, with every finite cell around each.
-      for_own_edges([&](int, int, const Delaunay::Cell_handle* cs, std::size_t m) {
-        if (!settle(cs, m))
+      for_own_edges([&](int a, int b, const Delaunay::Cell_handle* cs, std::size_t m) {
+        const int v[2] = {a, b};
+        if (!settle(cs, m, v, 2))
           all_certified = false;
       });
       if (all_certified)
@@ -498,11 +585,8 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       if (to_add.empty()) {
         // Every such simplex's cells have points in their balls that the slab lacks,
         // so some are new. Cannot happen; refuse rather than loop.
-        out.edges.clear();
-        out.triangles.clear();
-        out.tetrahedra.clear();
-        out.num_tetrahedra = 0;
-        return false;
+        failed = true;
+        return;
       }
       std::vector<std::pair<Point, int>> pts;
       pts.reserve(to_add.size());
@@ -511,47 +595,76 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
                                pos[static_cast<std::size_t>(q)][2]),
                          q);
       dt.insert(pts.begin(), pts.end());
-      if (stats)
-        stats->inserted += to_add.size();
+      me.st.inserted += to_add.size();
     }
-    if (stats)
-      stats->largest_block = std::max<std::size_t>(stats->largest_block, dt.number_of_vertices());
+    me.st.largest_block = std::max<std::size_t>(me.st.largest_block, dt.number_of_vertices());
+    mine.edges.clear();
+    mine.triangles.clear();
+    mine.tetrahedra.clear();
+    mine.num_tetrahedra = 0;
     // 3. The slab's simplices, all certified now.
     for_own_edges([&](int a, int b, const Delaunay::Cell_handle*, std::size_t) {
-      out.edges.push_back({a, b, dist(pos[static_cast<std::size_t>(a)], pos[static_cast<std::size_t>(b)])});
+      mine.edges.push_back({a, b, dist(pos[static_cast<std::size_t>(a)], pos[static_cast<std::size_t>(b)])});
     });
     for_own_cells(
         [&](Delaunay::Cell_handle, const int* t) {
-          ++out.num_tetrahedra;
+          ++mine.num_tetrahedra;
           if (keep_tetrahedra) {
             std::array<int, 4> q{t[0], t[1], t[2], t[3]};
             std::sort(q.begin(), q.end());
-            out.tetrahedra.push_back(q);
+            mine.tetrahedra.push_back(q);
           }
         },
         [&](const Delaunay::Cell_handle*, std::size_t, const int* v) {
-          out.triangles.push_back({v[0], v[1], v[2]});
+          mine.triangles.push_back({v[0], v[1], v[2]});
         });
-    // The arrays grow to their projected size at once (the slabs hold equal counts), not
-    // by doubling: doubling would leave up to half of them unused at the peak.
+    // Into the whole: the arrays grow to their projected size at once (the slabs hold
+    // equal counts), not by doubling, which would leave up to half of them unused at the
+    // peak. (The order does not matter: the caller sorts them.)
+    std::lock_guard<std::mutex> lock(out_mutex);
     owners_done += owners_in[k];
-    auto grow = [&](auto& v) {
-      const double projected = static_cast<double>(v.size()) * static_cast<double>(n) /
+    auto append = [&](auto& v, const auto& part) {
+      const double projected = static_cast<double>(v.size() + part.size()) * static_cast<double>(n) /
                                static_cast<double>(std::max<std::size_t>(1, owners_done));
-      if (k + 1 < nb && projected * 1.02 > static_cast<double>(v.capacity()))
+      if (owners_done < n && projected * 1.02 > static_cast<double>(v.capacity()))
         v.reserve(static_cast<std::size_t>(projected * 1.04) + 16);
+      v.insert(v.end(), part.begin(), part.end());
     };
-    grow(out.edges);
-    grow(out.triangles);
-    if (keep_tetrahedra)
-      grow(out.tetrahedra);
+    append(out.edges, mine.edges);
+    append(out.triangles, mine.triangles);
+    append(out.tetrahedra, mine.tetrahedra);
+    out.num_tetrahedra += mine.num_tetrahedra;
+  }
+  });
+  if (failed) {
+    out.edges.clear();
+    out.triangles.clear();
+    out.tetrahedra.clear();
+    out.num_tetrahedra = 0;
+    return false;
   }
   out.dimension = 3;
-  for (const auto& b : bands)
-    visited_total += b.visited;
+  BlockStats total;
+  std::size_t relevant = 0, queries = 0, tested = 0, exact = 0, spheres = 0, spheres_empty = 0;
+  for (const Worker& w : work) {
+    total.blocks += w.st.blocks;
+    total.largest_block = std::max(total.largest_block, w.st.largest_block);
+    total.points_total += w.st.points_total;
+    total.inserted += w.st.inserted;
+    total.rounds += w.st.rounds;
+    relevant += w.relevant;
+    queries += w.queries;
+    tested += w.tested;
+    exact += w.exact;
+    spheres += w.spheres;
+    spheres_empty += w.spheres_empty;
+  }
+  total.workers = workers;
+  if (stats)
+    *stats = total;
   if (std::getenv("PCL_LOOPS_DEBUG"))
-    std::fprintf(stderr, "  blocks: %zu, rounds %zu, cells around own edges %zu, ball searches %zu (%zu points tested, %zu exactly), kd nodes %zu\n",
-                 nb, stats ? stats->rounds : 0, n_relevant, n_queries, n_exact, n_ring, visited_total);
+    std::fprintf(stderr, "  blocks: %zu on %zu workers, rounds %zu, cells around own edges %zu, ball searches %zu (%zu points tested, %zu exactly), empty spheres %zu of %zu\n",
+                 nb, workers, total.rounds, relevant, queries, tested, exact, spheres_empty, spheres);
   return true;
 }
 

@@ -22,6 +22,7 @@ struct BlockStats
   std::size_t points_total = 0;   ///< points over all slabs' triangulations
   std::size_t inserted = 0;       ///< points added to slabs past their margins
   std::size_t rounds = 0;         ///< insertion rounds over all slabs
+  std::size_t workers = 0;        ///< slabs triangulated at once
 };
 
 /** The simplices of K_d (every edge of the Delaunay triangulation of \a positions
@@ -45,11 +46,13 @@ struct BlockStats
  *  unsorted), out.tetrahedra (sorted vertex quadruples, when \a keep_tetrahedra),
  *  out.num_tetrahedra and out.dimension = 3. Returns false, leaving those empty, when
  *  the cloud gives fewer than two slabs or a slab is not full-dimensional (the caller
- *  then triangulates the whole cloud). */
+ *  then triangulates the whole cloud). Up to \a threads slabs (0: one per hardware
+ *  thread) are triangulated at once, each with its own triangulation. */
 bool
 buildBlockedSimplices(const std::vector<std::array<double, 3>>& positions,
                       double d,
                       std::size_t block_points,
+                      unsigned threads,
                       bool keep_tetrahedra,
                       LoopComplex& out,
                       BlockStats* stats);

@@ -16,7 +16,8 @@ PCL_INSTANTIATE(DelaunayRefine, (pcl::PointXYZ)(pcl::PointXYZRGB)(pcl::PointXYZR
 namespace pcl_loops {
 
 std::size_t
-estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_points)
+estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_points,
+                      std::size_t concurrent_slabs)
 {
   // Per point: CGAL's triangulation (measured 1.2-1.4 KB on surface samples) with some
   // head room, the arrays of K_d (edges 16 B, triangles 12 B, CSR adjacency, about 600 B
@@ -27,7 +28,10 @@ estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_point
   // torus, up to 2.2 on its mug) at a time, and a kd-tree and marks for all.
   const double n = static_cast<double>(num_points);
   const bool slabs = block_points > 0 && !full && static_cast<double>(block_points) < n;
-  const double triangulated = slabs ? std::min(n, 1.5 * static_cast<double>(block_points)) : n;
+  const double triangulated =
+      slabs ? std::min(n, 1.5 * static_cast<double>(block_points) *
+                              static_cast<double>(std::max<std::size_t>(1, concurrent_slabs)))
+            : n;
   const double bytes = 1600.0 * triangulated + (600.0 + (full ? 1200.0 : 0.0) + (slabs ? 64.0 : 0.0)) * n +
                        16.0 * 1024 * 1024;
   return bytes >= 1.8e19 ? static_cast<std::size_t>(-1) : static_cast<std::size_t>(bytes);

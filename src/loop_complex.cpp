@@ -144,7 +144,8 @@ buildComplex(const double* xyz,
              std::string* error,
              bool keep_tetrahedra,
              DelaunayStats* stats,
-             std::size_t block_points)
+             std::size_t block_points,
+             unsigned block_threads)
 {
   using Clock = std::chrono::steady_clock;
   auto ms = [](Clock::time_point a, Clock::time_point b) {
@@ -251,7 +252,8 @@ buildComplex(const double* xyz,
   if (block_points > 0 && std::isfinite(d) && n > block_points) {
     const auto t1 = Clock::now();
     detail::BlockStats bs;
-    blocked = detail::buildBlockedSimplices(out.positions, d, block_points, keep_tetrahedra, out, &bs);
+    blocked = detail::buildBlockedSimplices(out.positions, d, block_points, block_threads,
+                                            keep_tetrahedra, out, &bs);
     t2 = Clock::now();
     if (stats) {
       stats->preprocess_ms = ms(t0, t1);
@@ -260,6 +262,7 @@ buildComplex(const double* xyz,
       stats->largest_block = blocked ? bs.largest_block : 0;
       stats->block_points_total = blocked ? bs.points_total : 0;
       stats->block_inserted = blocked ? bs.inserted : 0;
+      stats->block_workers = blocked ? bs.workers : 0;
     }
   }
   if (!blocked) {
@@ -445,10 +448,11 @@ buildDelaunayComplex(const double* xyz,
                      std::string* error,
                      bool keep_tetrahedra,
                      DelaunayStats* stats,
-                     std::size_t block_points)
+                     std::size_t block_points,
+                     unsigned block_threads)
 {
   return buildComplex(xyz, num_points, indices, d, false, out, error, keep_tetrahedra, stats,
-                      block_points);
+                      block_points, block_threads);
 }
 
 bool
@@ -460,7 +464,7 @@ buildFullDelaunayComplex(const double* xyz,
                          DelaunayStats* stats)
 {
   return buildComplex(xyz, num_points, indices, std::numeric_limits<double>::infinity(),
-                      true, out, error, true, stats, 0);
+                      true, out, error, true, stats, 0, 1);
 }
 
 LoopComplex

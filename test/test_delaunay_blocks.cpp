@@ -44,12 +44,23 @@ expectSameComplex(const std::vector<std::array<double, 3>>& pts, double d, std::
   SCOPED_TRACE(what + ", " + std::to_string(pts.size()) + " points, d " + std::to_string(d) +
                ", slabs of " + std::to_string(block));
   const std::vector<double> xyz = flat(pts);
-  LoopComplex one, slabs;
+  LoopComplex one, slabs, slabs2;
   std::string err;
-  DelaunayStats s1, s2;
+  DelaunayStats s1, s2, s3;
   EXPECT_TRUE(buildDelaunayComplex(xyz.data(), pts.size(), nullptr, d, one, &err, true, &s1));
-  EXPECT_TRUE(buildDelaunayComplex(xyz.data(), pts.size(), nullptr, d, slabs, &err, true, &s2, block))
+  EXPECT_TRUE(buildDelaunayComplex(xyz.data(), pts.size(), nullptr, d, slabs, &err, true, &s2, block, 1))
       << err;
+  // Two slabs at a time: the same again.
+  EXPECT_TRUE(buildDelaunayComplex(xyz.data(), pts.size(), nullptr, d, slabs2, &err, true, &s3, block, 2))
+      << err;
+  EXPECT_EQ(s2.blocks, s3.blocks);
+  if (s2.blocks > 0) {
+    EXPECT_EQ(s2.block_workers, 1u);
+    EXPECT_EQ(s3.block_workers, 2u);
+  }
+  EXPECT_EQ(slabs.triangles, slabs2.triangles);
+  EXPECT_EQ(slabs.tetrahedra, slabs2.tetrahedra);
+  EXPECT_EQ(slabs.adjacency_edges, slabs2.adjacency_edges);
   EXPECT_EQ(s1.blocks, 0u);
   EXPECT_EQ(one.dimension, slabs.dimension);
   EXPECT_EQ(one.vertex_to_point, slabs.vertex_to_point);
@@ -239,6 +250,7 @@ TEST(DelaunayBlocks, MemoryLimitChoosesSlabsWhenOneTriangulationWouldNotFit)
   DelaunayRefine<pcl::PointXYZ> refine;
   refine.setInputCloud(cloud);
   refine.setMaxEdgeLength(d);
+  refine.setNumberOfThreads(1); // one slab at a time: the estimate counts one
   LoopComplex whole, slabs;
   ASSERT_TRUE(refine.compute(whole)) << refine.getLastError();
   EXPECT_EQ(refine.getUsedBlockPoints(), 0u);

@@ -28,10 +28,11 @@ using FiltrationPersistenceConstPtr = std::shared_ptr<const FiltrationPersistenc
  *  CGAL's triangulation (about 1.4 KB per point measured on surface samples, 14-17
  *  tetrahedra per vertex) plus the flat arrays of K_d; \a full adds the whole Delaunay
  *  complex kept for persistence (auto d); \a block_points > 0 counts the triangulation
- *  of 1.5 times that many points only (DelaunayRefine::setBlockPoints). An estimate for
+ *  of 1.5 times that many points per slab, \a concurrent_slabs at once, only (DelaunayRefine::setBlockPoints). An estimate for
  *  refusing hopeless inputs before the work, not a bound. */
 PCL_LOOPS_EXPORTS std::size_t
-estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_points = 0);
+estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_points = 0,
+                      std::size_t concurrent_slabs = 1);
 
 /** \brief Builds the refined Delaunay complex K_d of the input cloud (paper Sec. III-C).
  *
@@ -166,6 +167,19 @@ public:
   {
     return stats_.blocks > 0 ? used_block_points_ : 0;
   }
+  /** \brief Slabs triangulated at once (0 = one per core, the default; each holds its
+   *  own triangulation, so memory grows with them: the memory limit counts them). Only
+   *  slabs use threads; one triangulation of the whole cloud is CGAL's, sequential. */
+  inline void
+  setNumberOfThreads(unsigned threads)
+  {
+    threads_ = threads;
+  }
+  inline unsigned
+  getNumberOfThreads() const
+  {
+    return threads_;
+  }
 
   /** \brief The d of the last compute(): the given one, or the automatic choice. */
   inline double
@@ -228,6 +242,7 @@ protected:
   std::size_t memory_limit_ = 0;
   std::size_t block_points_ = 0;
   std::size_t used_block_points_ = 0;
+  unsigned threads_ = 0;
   double used_d_ = 0.0;
   AutoDResult auto_result_;
   FiltrationPersistenceConstPtr persistence_;

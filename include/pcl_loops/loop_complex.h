@@ -118,6 +118,7 @@ struct DelaunayStats
   std::size_t largest_block = 0;  ///< most points in one slab's triangulation
   std::size_t block_points_total = 0; ///< points over all slabs' triangulations
   std::size_t block_inserted = 0; ///< of those, points added past the slabs' margins
+  std::size_t block_workers = 0;  ///< slabs triangulated at once
 };
 
 /** \brief Builds K_d from raw coordinates with CGAL's 3D Delaunay triangulation.
@@ -136,6 +137,8 @@ struct DelaunayStats
  *   more where a simplex needs it to be shown Delaunay): the same complex, exactly, with
  *   the triangulation's memory bounded by the largest slab's. Falls back to one
  *   triangulation when a slab is flat (coplanar points).
+ * \param[in] block_threads  slabs triangulated at once, each holding its own
+ *   triangulation (0: one per hardware thread).
  * \return false on bad parameters (d <= 0, NaN, Inf; bad indices), true otherwise.
  * Fewer than 4 affinely independent points give the lower-dimensional complex.
  */
@@ -148,7 +151,8 @@ buildDelaunayComplex(const double* xyz,
                      std::string* error = nullptr,
                      bool keep_tetrahedra = true,
                      DelaunayStats* stats = nullptr,
-                     std::size_t block_points = 0);
+                     std::size_t block_points = 0,
+                     unsigned block_threads = 1);
 
 /** \brief Builds the whole Delaunay complex (every finite edge, triangle and
  *  tetrahedron, d = +Inf): the edge-length filtration of which every K_d is a

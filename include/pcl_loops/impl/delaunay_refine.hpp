@@ -7,9 +7,11 @@
 #include <pcl_loops/delaunay_refine.h>
 
 #include <pcl_loops/mesh_io.h>
+#include <pcl_loops/impl/workers.hpp>
 
 #include <pcl/console/print.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -66,15 +68,21 @@ pcl_loops::DelaunayRefine<PointT>::compute(LoopComplex& complex)
   used_block_points_ = full ? 0 : block_points_;
   if (memory_limit_ > 0) {
     const std::size_t n_points = indices_->size();
-    std::size_t need = estimateComplexMemory(n_points, full, used_block_points_);
+    const std::size_t cores = detail::workerCount(threads_);
+    // Slabs at once: as many as workers, at most one per slab.
+    auto concurrent = [&](std::size_t bp) {
+      return bp > 0 ? std::max<std::size_t>(1, std::min(cores, (n_points + bp - 1) / bp)) : 1;
+    };
+    std::size_t need =
+        estimateComplexMemory(n_points, full, used_block_points_, concurrent(used_block_points_));
     // Too large for one triangulation with d given: slabs, the largest that fit (of at
     // least kMinAutoSlab points; smaller ones cost too much time for what they save).
     constexpr std::size_t kMinAutoSlab = 20000;
     if (need > memory_limit_ && !full && block_points_ == 0)
       for (std::size_t bp = n_points / 2; bp >= kMinAutoSlab; bp /= 2)
-        if (estimateComplexMemory(n_points, false, bp) <= memory_limit_) {
+        if (estimateComplexMemory(n_points, false, bp, concurrent(bp)) <= memory_limit_) {
           used_block_points_ = bp;
-          need = estimateComplexMemory(n_points, false, bp);
+          need = estimateComplexMemory(n_points, false, bp, concurrent(bp));
           break;
         }
     if (need > memory_limit_) {
@@ -89,7 +97,8 @@ pcl_loops::DelaunayRefine<PointT>::compute(LoopComplex& complex)
   bool ok = false;
   if (!full) {
     ok = buildDelaunayComplex(xyz.data(), input_->size(), indices_.get(), max_edge_length_,
-                              complex, &err, keep_tetrahedra_, &stats_, used_block_points_);
+                              complex, &err, keep_tetrahedra_, &stats_, used_block_points_,
+                              threads_);
     used_d_ = max_edge_length_;
   }
   else {
