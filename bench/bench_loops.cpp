@@ -95,7 +95,7 @@ usage()
                "usage: pcl_loops_bench --shape torus|mug --points N --factor F\n"
                "                       [--mesh MUG.ply] [--seed S] [--threads N] [--no-sparse-probe]\n"
                "                       [--cocycle-passes N] [--no-class-caps] [--no-root-exclusion]\n"
-               "                       [--block-points N]\n"
+               "                       [--block-points N [--slab-threads N]]\n"
                "                       [--plain | --approximate |\n"
                "                        --cgal-only | --barcode] [--hand NAME [--min-loop-diameter X]]\n"
                "  --hand: the whole pipeline through the PCL classes (K_d, loops above the\n"
@@ -119,6 +119,7 @@ main(int argc, char** argv)
   bool no_exclusion = false;
   int cocycle_passes = ShortestBasisOptions().cocycle_passes;
   std::size_t block_points = 0;
+  int slab_threads = -1; // -1: as --threads
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -158,6 +159,8 @@ main(int argc, char** argv)
       no_exclusion = true;
     else if (a == "--block-points")
       block_points = std::strtoul(next(), nullptr, 10);
+    else if (a == "--slab-threads")
+      slab_threads = std::atoi(next());
     else if (a == "--hand")
       hand_name = next();
     else if (a == "--min-loop-diameter")
@@ -310,7 +313,8 @@ main(int argc, char** argv)
   std::string err;
   const auto t0 = Clock::now();
   if (!buildDelaunayComplex(&pts[0][0], pts.size(), nullptr, d, c, &err, true, &ds,
-                            block_points, static_cast<unsigned>(threads))) {
+                            block_points,
+                            static_cast<unsigned>(slab_threads >= 0 ? slab_threads : threads))) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return 3;
   }
