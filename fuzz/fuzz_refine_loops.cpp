@@ -6,7 +6,7 @@
  * point, any bit pattern: NaN, Inf, 1e38, denormals) else grid points (3 x int8 times
  * 1/64: duplicates, coplanar and collinear sets are frequent), bit 2 keep tetrahedra,
  * bit 3 raw float32 d (else a byte / 256: 0 to 64 grid steps), bit 4 raw minimum
- * diameter (else a byte times 1/64), bit 5 slabs of 1 + (a byte after the roots) % 32
+ * diameter (else a byte times 1/64), bit 5 slabs of 8 + (a byte after the roots) % 33
  * points (DelaunayRefine::setBlockPoints). At most kMaxPoints points.
  *
  * Checked: compute() returns false only with a message and an empty output; on success
@@ -36,8 +36,9 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
   const double d = (flags & 8) ? static_cast<double>(in.f32()) : in.byte() / 32.0 / 64.0 * 8;
   const double min_diam = (flags & 16) ? static_cast<double>(in.f32()) : in.byte() / 64.0;
   const int roots = 1 + in.byte() % 64;
-  // Slabs of 1-32 points: the same complex as one triangulation (checked below).
-  const std::size_t block_points = (flags & 32) ? 1 + in.byte() % 32 : 0;
+  // Slabs of 8-40 points: the same complex as one triangulation (checked below). (Slabs
+  // of 1-32 points halved the target's executions; the unit tests have slabs of one.)
+  const std::size_t block_points = (flags & 32) ? 8 + in.byte() % 33 : 0;
 
   auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   while (cloud->size() < fuzz::kMaxPoints && in.remaining() >= (raw_points ? 12u : 3u)) {

@@ -116,7 +116,7 @@ def refine_loops():
     put(t, "tiny_raw", bytes([1 | 2 | 8]) + struct.pack("<f", 1e-29) + bytes([0, 1]) + b"".join(
         struct.pack("<3f", 1e-30 * x, 1e-30 * y, 1e-30 * z) for (x, y, z) in pts[:40]))
     put(t, "negative_d", bytes([1 | 8]) + struct.pack("<f", -1.0) + bytes([0, 1]) + grid[:30])
-    # bit5: slabs of 1 + byte % 32 points (the byte after the roots), checked against one
+    # bit5: slabs of 8 + byte % 33 points (the byte after the roots), checked against one
     # triangulation.
     put(t, "torus_grid_slabs", bytes([1 | 4 | 32]) + bytes([40, 0, 5, 24]) + grid)
     put(t, "torus_raw_slabs", bytes([1 | 2 | 8 | 16 | 32]) + struct.pack("<f", 0.03)
