@@ -35,12 +35,15 @@ struct BlockStats
  *  within 2 d of it (so every vertex of its simplices is there: a Delaunay simplex of
  *  the whole cloud is one of any subset holding its vertices, CGAL's symbolic
  *  perturbation being decided by the points alone). A simplex of the slab's
- *  triangulation is one of the whole cloud when a tetrahedron around it has an empty
- *  circumball: a ball inside the slab's range holds only points the slab has; any other
- *  ball is searched (a kd-tree over all points, CGAL's exact in-sphere test). Points in
- *  the balls of every tetrahedron around a simplex not shown to be Delaunay are added
- *  to the slab, and the slab is looked at again, until each of its simplices is shown
- *  to be Delaunay or is gone: the result is exactly that of one triangulation.
+ *  triangulation is one of the whole cloud when it has an empty sphere through it: the
+ *  circumball of a tetrahedron around it when that ball lies inside the slab's range
+ *  (which holds every point there); for an edge or triangle, a sphere about its
+ *  diametral one with no other point inside or on it; or a tetrahedron's circumball
+ *  searched for other points (kd-trees over bands of the cloud). Every in-sphere
+ *  decision is CGAL's exact predicate. Points in the balls of every tetrahedron around a
+ *  simplex not shown to be Delaunay are added to the slab, and the slab is looked at
+ *  again, until each of its simplices is shown to be Delaunay or is gone: the result is
+ *  exactly that of one triangulation.
  *
  *  On success fills out.edges (u < v, lengths), out.triangles (as vertex triples,
  *  unsorted), out.tetrahedra (sorted vertex quadruples, when \a keep_tetrahedra),
