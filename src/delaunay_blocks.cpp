@@ -208,6 +208,11 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
   std::vector<std::uint32_t> slab(n);
   for (std::size_t v = 0; v < n; ++v)
     slab[v] = static_cast<std::uint32_t>(slab_of(v));
+  // At least d (with room for rounding): every vertex of an own simplex (edges shorter
+  // than d) is then within the slab's range, which is what makes none missed. A margin
+  // below d does miss edges (0.7 d on the 4k torus at 8 x: 26,915 of 26,945). At d
+  // itself the 4k torus's slabs peak lower (778 against 967 B per point at 8 x), the 50k
+  // ones no lower, with more points added past the margins; 2 d is kept.
   const double margin = 2.0 * d;
   // The points are searched band by band: the bands lie between the slabs' range ends,
   // so a slab's range is a union of bands and its searches look only at the bands

@@ -254,6 +254,13 @@ buildComplex(const double* xyz,
     detail::BlockStats bs;
     blocked = detail::buildBlockedSimplices(out.positions, d, block_points, block_threads,
                                             keep_tetrahedra, out, &bs);
+    if (blocked) {
+      // The arrays were grown to projected sizes (a few per cent over): exact now, while
+      // no triangulation holds memory (each copy is transient).
+      out.tetrahedra.shrink_to_fit();
+      out.triangles.shrink_to_fit();
+      out.edges.shrink_to_fit();
+    }
     t2 = Clock::now();
     if (stats) {
       stats->preprocess_ms = ms(t0, t1);

@@ -1882,11 +1882,31 @@ quotientFromEchelon(const std::vector<std::vector<int>>& rows,
 void
 projectAnnotation(Component& comp, const std::vector<Word>& T, std::size_t wn, int m)
 {
-  std::vector<int> new_off(comp.num_edges + 1, 0), new_ids;
+  // The offsets are rewritten in place when the component owns them (one entry per
+  // edge: a second array would be the largest allocation at this point of the peak);
+  // entry le + 1 is read before it is overwritten. The ids (few: most annotations are
+  // empty) go to a new array.
+  if (comp.num_edges == 0) {
+    comp.ann_offsets.assign(1, 0);
+    comp.ann_ids.clear();
+    comp.useOwnAnnotation();
+    comp.refreshNonzero();
+    comp.g = m;
+    comp.words = wn;
+    return;
+  }
+  const bool own = comp.ann_off == comp.ann_offsets.data();
+  std::vector<int> new_off;
+  if (!own)
+    new_off.assign(comp.num_edges + 1, 0);
+  int* out_off = own ? comp.ann_offsets.data() : new_off.data();
+  std::vector<int> new_ids;
   std::vector<Word> y(wn);
+  int begin = comp.ann_off[0];
   for (std::size_t le = 0; le < comp.num_edges; ++le) {
+    const int end = comp.ann_off[le + 1];
     std::fill(y.begin(), y.end(), Word(0));
-    for (int i = comp.ann_off[le]; i < comp.ann_off[le + 1]; ++i) {
+    for (int i = begin; i < end; ++i) {
       const std::size_t id = static_cast<std::size_t>(comp.ann_id[static_cast<std::size_t>(i)]);
       for (std::size_t z = 0; z < wn; ++z)
         y[z] ^= T[id * wn + z];
@@ -1894,9 +1914,12 @@ projectAnnotation(Component& comp, const std::vector<Word>& T, std::size_t wn, i
     for (std::size_t z = 0; z < wn; ++z)
       for (Word bits = y[z]; bits; bits &= bits - 1)
         new_ids.push_back(static_cast<int>(z * 64) + __builtin_ctzll(bits));
-    new_off[le + 1] = static_cast<int>(new_ids.size());
+    out_off[le + 1] = static_cast<int>(new_ids.size());
+    begin = end;
   }
-  comp.ann_offsets.swap(new_off);
+  out_off[0] = 0;
+  if (!own)
+    comp.ann_offsets.swap(new_off);
   comp.ann_ids.swap(new_ids);
   comp.useOwnAnnotation();
   comp.refreshNonzero();
