@@ -13,17 +13,12 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 #include <sstream>
 #include <utility>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 namespace pcl_loops {
 
@@ -89,24 +84,6 @@ sortTriangles(LoopComplex& c)
     return a[0] < b[0];
   });
   c.triangles.erase(std::unique(c.triangles.begin(), c.triangles.end()), c.triangles.end());
-}
-
-/** Gives the allocator's free memory back to the system (glibc: malloc_trim). The
- *  triangulation, or the slabs' triangulations on the worker threads, leave most of the
- *  heap free but resident, in pieces the complex and the loop stage's arrays of other
- *  sizes do not reuse, so without it the loop stage's allocations add to that; with it
- *  the process's peak falls by 0.05-0.15 KB per point where the loop stage sets it
- *  (bench/README.md, "Results"). A few milliseconds at most; no-op elsewhere. */
-void
-releaseFreedMemory()
-{
-#if defined(__GLIBC__)
-  const auto t0 = std::chrono::steady_clock::now();
-  malloc_trim(0);
-  if (std::getenv("PCL_LOOPS_DEBUG"))
-    std::fprintf(stderr, "  malloc_trim: %.1f ms\n",
-                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-#endif
 }
 
 bool
@@ -462,7 +439,6 @@ buildComplex(const double* xyz,
   out.triangles.resize(kept_triangles);
   sortTriangles(out);
   std::sort(out.tetrahedra.begin(), out.tetrahedra.end());
-  releaseFreedMemory();
   if (stats)
     stats->extraction_ms = ms(t2, Clock::now());
   return true;
