@@ -805,6 +805,11 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
         << " edges, " << complex->triangles.size() << " triangles, "
         << extractor.getNumComponents() << " component(s); rank H1 = " << extractor.getRank()
         << "\n";
+    if (refine.getStats().blocks > 0)
+      out << "  triangulated in " << refine.getStats().blocks << " slabs of about "
+          << refine.getUsedBlockPoints() << " points"
+          << (block_points == 0 ? " (chosen to fit the memory limit, --max-memory)" : "")
+          << ", " << refine.getStats().block_workers << " at a time\n";
     for (std::size_t i = 0; i < loops.size(); ++i)
       out << "  loop " << i << ": length " << fmt(loops[i].length) << " m, diameter "
           << fmt(loops[i].diameter) << " m, " << loops[i].vertices.size()

@@ -563,6 +563,12 @@ TEST_F(AppTest, BlockPointsGiveTheSameReport)
   EXPECT_GE(jb["complex"]["slabs"].get<int>(), 2);
   EXPECT_EQ(ja["complex"]["slab_points"], 0);
   EXPECT_EQ(jb["complex"]["slab_points"], 1000);
+  // The summary says so (and nothing about slabs without them).
+  EXPECT_NE(b.out.find("triangulated in " + std::to_string(jb["complex"]["slabs"].get<int>()) +
+                       " slabs of about 1000 points"),
+            std::string::npos)
+      << b.out;
+  EXPECT_EQ(a.out.find("slabs"), std::string::npos) << a.out;
   for (auto* j : {&ja, &jb}) {
     (*j)["parameters"].erase("block_points");
     (*j)["complex"].erase("slabs");
