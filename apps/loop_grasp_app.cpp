@@ -81,6 +81,9 @@ printHelp(std::ostream& out)
          "                          about N (the same complex, the triangulation's memory\n"
          "                          bounded by a slab's, several times slower; not with\n"
          "                          auto d or persistence; default 0: one triangulation)\n"
+         "  --slab-threads N        slabs triangulated at once, each holding its own\n"
+         "                          triangulation (default: as --threads; 1 for the least\n"
+         "                          memory, the loop search still on --threads)\n"
          "  --min-loop-diameter X   drop loops whose diameter (largest vertex distance) is\n"
          "                          below X metres (default 0.03; the paper uses 0.09)\n"
          "  --sample N              sample N points on the surface of a mesh input\n"
@@ -195,7 +198,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   ArgParser args({"-d", "--d-factor", "--min-loop-diameter", "--sample", "--seed", "--roots", "--threads",
                   "--json", "--render", "--render-size", "--crop-box", "--voxel", "--sor",
                   "--hand", "--loop-point-step", "--render-hand", "--min-persistence", "--barcode",
-                  "--max-memory", "--block-points"},
+                  "--max-memory", "--block-points", "--slab-threads"},
                  {"--approximate", "--quiet", "--all-hands", "--no-grasps", "--view", "--auto-d",
                   "--persistence", "--no-timings", "-h", "--help"});
   std::string error;
@@ -235,6 +238,11 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
     return usage_error("--roots must be a whole number >= 1");
   if (!(threads >= 0 && threads <= 1024 && threads == std::floor(threads)))
     return usage_error("--threads must be a whole number in [0, 1024] (0 = all cores)");
+  double slab_threads = threads;
+  if (!args.number("--slab-threads", slab_threads, error))
+    return usage_error(error);
+  if (!(slab_threads >= 0 && slab_threads <= 1024 && slab_threads == std::floor(slab_threads)))
+    return usage_error("--slab-threads must be a whole number in [0, 1024] (0 = all cores)");
   // d: given (-d), a multiple of the spacing (--d-factor), or chosen from the barcode
   // (--auto-d, the default).
   if (args.has("--auto-d") && (args.has("-d") || args.has("--d-factor")))
@@ -433,7 +441,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   refine.setComputePersistence(want_persistence);
   refine.setMemoryLimit(static_cast<std::size_t>(max_memory_mb * 1024.0 * 1024.0));
   refine.setBlockPoints(static_cast<std::size_t>(block_points));
-  refine.setNumberOfThreads(static_cast<unsigned>(threads)); // slabs at once
+  refine.setNumberOfThreads(static_cast<unsigned>(slab_threads)); // slabs at once
   auto complex = std::make_shared<LoopComplex>();
   const bool ok = refine.compute(*complex);
   const auto t3 = Clock::now();
@@ -664,6 +672,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   j["rank_h1"] = extractor.getRank();
   j["parameters"]["min_persistence"] = min_persistence;
   j["parameters"]["block_points"] = static_cast<std::size_t>(block_points);
+  j["parameters"]["slab_threads"] = static_cast<unsigned>(slab_threads);
   j["complex"]["slabs"] = refine.getStats().blocks;
   j["complex"]["slab_points"] = refine.getUsedBlockPoints();
   // The default budget depends on the machine's free memory: reported as such, so that the

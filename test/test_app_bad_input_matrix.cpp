@@ -524,6 +524,7 @@ apps()
         {"--min-loop-diameter", "inf"}, {"--voxel", "0"}, {"--voxel", "-1"}, {"--voxel", "inf"},
         {"--loop-point-step", "-0.01"}, {"--loop-point-step", "nan"}, {"--sample", "0"},
         {"--roots", "0"}, {"--threads", "-1"}, {"--threads", "2.5"}, {"--threads", "nan"},
+        {"--block-points", "-1"}, {"--slab-threads", "-1"}, {"--slab-threads", "inf"},
         {"-d", "abc"}}},
       {"pcl_loop_sample",
        [](const std::vector<std::string>& a, const fs::path& dir) {

@@ -109,7 +109,8 @@ TEST_F(Determinism, SameReportWithOneAndTwoThreads)
 }
 
 // The loop search's own workers (--threads): the same loops, grasps and rejections for
-// every count; only parameters.threads (the request) differs.
+// every count; only parameters.threads and parameters.slab_threads (the requests; the
+// second follows the first by default) differ.
 TEST_F(Determinism, SameReportForEveryLoopSearchWorkerCount)
 {
   std::vector<nlohmann::json> reports;
@@ -118,7 +119,9 @@ TEST_F(Determinism, SameReportForEveryLoopSearchWorkerCount)
     runApp({kSample, "--quiet", "--no-timings", "--all-hands", "--threads", threads, "--json", out});
     auto j = nlohmann::json::parse(readAll(out));
     EXPECT_EQ(j["parameters"]["threads"].get<int>(), std::atoi(threads));
+    EXPECT_EQ(j["parameters"]["slab_threads"].get<int>(), std::atoi(threads));
     j["parameters"].erase("threads");
+    j["parameters"].erase("slab_threads");
     reports.push_back(std::move(j));
   }
   ASSERT_GT(reports[0]["loops"].size(), 0u);

@@ -569,6 +569,22 @@ TEST_F(AppTest, BlockPointsGiveTheSameReport)
             std::string::npos)
       << b.out;
   EXPECT_EQ(a.out.find("slabs"), std::string::npos) << a.out;
+  // One slab at a time (--slab-threads 1), the loop search on two threads: the same
+  // report; bad values refused.
+  for (const auto& bad : {"-1", "2.5", "nan", "1025"}) {
+    const Result r = run({kSample, "-d", "0.012", "--block-points", "1000", "--slab-threads", bad});
+    EXPECT_EQ(r.code, 1) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--slab-threads"), std::string::npos) << r.err;
+  }
+  const Result c = run({kSample, "-d", "0.012", "--no-grasps", "--no-timings", "--block-points", "1000",
+                        "--slab-threads", "1", "--threads", "2", "--json", path("c.json")});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("slabs of about 1000 points, 1 at a time"), std::string::npos) << c.out;
+  auto jc = nlohmann::json::parse(readAll(path("c.json")));
+  EXPECT_EQ(jc["parameters"]["slab_threads"], 1);
+  EXPECT_EQ(jc["parameters"]["threads"], 2);
+  EXPECT_EQ(jc["complex"], jb["complex"]);
+  EXPECT_EQ(jc["loops"], jb["loops"]);
   for (auto* j : {&ja, &jb}) {
     (*j)["parameters"].erase("block_points");
     (*j)["complex"].erase("slabs");
