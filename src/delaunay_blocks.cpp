@@ -16,11 +16,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <mutex>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <utility>
 
@@ -380,9 +380,9 @@ buildBlockedSimplices(const std::vector<std::array<double, 3>>& pos,
       std::vector<std::pair<double, Delaunay::Cell_handle>> order;
       // An edge (k = 2) or triangle (k = 3) with vertex ids v is Delaunay for the whole
       // cloud when a sphere through its vertices has no point inside or on it but them
-      // (whatever the perturbation). Tried: about its diametral sphere, made exact as the
-      // sphere through the vertices and one or two points built on it (double precision),
-      // each point of the cloud near it tested with CGAL's exact in-sphere test.
+      // (whatever the perturbation). The sphere tried is about its diametral one, made
+      // exact as the sphere through the vertices and one or two points built on it (double
+      // precision), each point of the cloud near it tested with CGAL's exact in-sphere test.
       auto empty_sphere = [&](const int* v, int k) {
         const auto& pa = pos[static_cast<std::size_t>(v[0])];
         const auto& pb = pos[static_cast<std::size_t>(v[1])];

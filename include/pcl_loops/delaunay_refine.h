@@ -27,9 +27,10 @@ using FiltrationPersistenceConstPtr = std::shared_ptr<const FiltrationPersistenc
 /** \brief Rough peak memory of building a complex of \a num_points points, in bytes:
  *  CGAL's triangulation (about 1.4 KB per point measured on surface samples, 14-17
  *  tetrahedra per vertex) plus the flat arrays of K_d; \a full adds the whole Delaunay
- *  complex kept for persistence (auto d); \a block_points > 0 counts the triangulation
- *  of 1.5 times that many points per slab, \a concurrent_slabs at once, only (DelaunayRefine::setBlockPoints). An estimate for
- *  refusing hopeless inputs before the work, not a bound. */
+ *  complex kept for persistence (auto d); \a block_points > 0 counts the triangulations
+ *  of 1.5 times that many points, \a concurrent_slabs at once, only
+ *  (DelaunayRefine::setBlockPoints). An estimate for refusing hopeless inputs before the
+ *  work, not a bound. */
 PCL_LOOPS_EXPORTS std::size_t
 estimateComplexMemory(std::size_t num_points, bool full, std::size_t block_points = 0,
                       std::size_t concurrent_slabs = 1);
