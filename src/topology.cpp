@@ -73,6 +73,21 @@ constexpr std::size_t kSparseSample = 16;
  *  cocycle representatives while they have more classes than this (on fewer, the
  *  corridors and far cuts of the trees' own cuts pay more than a thinner support). */
 constexpr int kLabelledMinClasses = 8;
+/** Classes up to which a level first tries cut certificates (CutCertificate), and how
+ *  many certificate searches it runs before it gives up on them. */
+constexpr int kCutClasses = 8;
+constexpr int kCutRounds = 32;
+/** Work limits of the cut certificates, in vertices taken from their queues per vertex of
+ *  the component: per search, and over one class space's searches (a search that has
+ *  not converged by then gives up, and the level's roots run). */
+constexpr std::size_t kCutRunPasses = 8;
+constexpr std::size_t kCutPasses = 32;
+/** A certificate runs at T = (1 - kCutMargin) times the lightest candidate, so that
+ *  walks as long as that one weigh a little more than 0 (not 0 up to rounding). */
+constexpr double kCutMargin = 1e-12;
+/** Loops within this relative length of a certificate's bound count as ties of it: the
+ *  bound is shown up to rounding, and is then (1 - 1e-12 - rounding) times the loop. */
+constexpr double kCutTol = 1e-10;
 /** Loops' trees (distinct roots) from which the tracing runs on the workers. */
 constexpr std::size_t kTraceParallelGroups = 32;
 
@@ -1927,6 +1942,450 @@ projectAnnotation(Component& comp, const std::vector<Word>& T, std::size_t wn, i
   comp.words = wn;
 }
 
+// ------------------------------------------------------------------ cut certificates
+
+/** One class's cocycle representative, oriented: the edges of its support, each with
+ *  the end it leaves from along its orientation (so z~(from -> to) = +1, z~(to -> from)
+ *  = -1, 0 off the support), sorted by local edge id. */
+struct OrientedCut
+{
+  struct Edge
+  {
+    int le;     // local edge id
+    int from;   // local vertices
+    int to;
+    int arc;    // index of the arc from -> to in Component::arcs
+    double len;
+  };
+  std::vector<Edge> edges;
+  bool ok = false; // oriented: the support, signed, is an integer cocycle
+};
+
+/** Orients the supports \a cuts (each a Z2 cocycle of K_d: every triangle holds 0 or 2
+ *  of its edges) into integer cocycles z~ = z mod 2: around every triangle with two
+ *  support edges, they must be crossed in opposite senses (the triangle's boundary then
+ *  adds up to 0). A parity union-find over each support's edges, one pass over the
+ *  triangles for all of them; a support whose constraints contradict each other (as
+ *  given, it is not the reduction of a +-1 integer cocycle) stays !ok. Each connected
+ *  part of a support (through triangles) takes the orientation of its first edge. */
+void
+orientCuts(const LoopComplex& c, const Component& comp, std::vector<OrientedCut>& cuts)
+{
+  struct Entry
+  {
+    int edge;  // global edge
+    int cut;   // which support
+    int index; // its place in that support
+  };
+  std::vector<Entry> entries;
+  std::vector<std::size_t> first(cuts.size() + 1, 0);
+  for (std::size_t j = 0; j < cuts.size(); ++j) {
+    first[j] = entries.size();
+    for (std::size_t k = 0; k < cuts[j].edges.size(); ++k)
+      entries.push_back({comp.globalEdge(cuts[j].edges[k].le), static_cast<int>(j), static_cast<int>(k)});
+  }
+  first[cuts.size()] = entries.size();
+  const std::size_t ne = entries.size();
+  // Union-find with parity over the entries (id = first[cut] + index): parity 1 to the
+  // parent = opposite signs.
+  std::vector<int> parent(ne);
+  std::vector<unsigned char> par(ne, 0);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x, int& p) {
+    p = 0;
+    int r = x;
+    while (parent[static_cast<std::size_t>(r)] != r) {
+      p ^= par[static_cast<std::size_t>(r)];
+      r = parent[static_cast<std::size_t>(r)];
+    }
+    // Path compression with the parities to the root.
+    int q = x, pq = p;
+    while (parent[static_cast<std::size_t>(q)] != q) {
+      const int next = parent[static_cast<std::size_t>(q)];
+      const int pn = pq ^ par[static_cast<std::size_t>(q)];
+      parent[static_cast<std::size_t>(q)] = r;
+      par[static_cast<std::size_t>(q)] = static_cast<unsigned char>(pq);
+      q = next;
+      pq = pn;
+    }
+    return r;
+  };
+  std::vector<char> bad(cuts.size(), 0);
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return a.edge != b.edge ? a.edge < b.edge : a.cut < b.cut;
+  });
+  std::vector<std::uint64_t> in_support((c.edges.size() + 63) / 64, 0);
+  for (const Entry& e : entries)
+    in_support[static_cast<std::size_t>(e.edge) >> 6] |= std::uint64_t(1) << (e.edge & 63);
+  auto member = [&](int e) { return (in_support[static_cast<std::size_t>(e) >> 6] >> (e & 63)) & 1; };
+  for (const auto& t : c.triangles) {
+    const bool h0 = member(t[0]), h1 = member(t[1]), h2 = member(t[2]);
+    if (!(h0 | h1 | h2))
+      continue;
+    // Vertices a < b < x; the boundary runs along ab and bx, against ax.
+    const LoopComplex::Edge& e2 = c.edges[static_cast<std::size_t>(t[2])];
+    const LoopComplex::Edge& e1 = c.edges[static_cast<std::size_t>(t[1])];
+    std::array<int, 3> v{e2.u, e2.v, e1.u == e2.u || e1.u == e2.v ? e1.v : e1.u};
+    std::sort(v.begin(), v.end());
+    auto sigma = [&](int e) {
+      const LoopComplex::Edge& ed = c.edges[static_cast<std::size_t>(e)];
+      return ed.u == v[0] && ed.v == v[2] ? -1 : 1;
+    };
+    // Entries of each of the three edges (ranges of the sorted entries).
+    std::array<std::pair<std::size_t, std::size_t>, 3> range{};
+    for (int k = 0; k < 3; ++k) {
+      range[static_cast<std::size_t>(k)] = {0, 0};
+      if (!member(t[static_cast<std::size_t>(k)]))
+        continue;
+      const int e = t[static_cast<std::size_t>(k)];
+      auto lo = std::lower_bound(entries.begin(), entries.end(), e,
+                                 [](const Entry& a, int x) { return a.edge < x; });
+      auto hi = lo;
+      while (hi != entries.end() && hi->edge == e)
+        ++hi;
+      range[static_cast<std::size_t>(k)] = {static_cast<std::size_t>(lo - entries.begin()),
+                                            static_cast<std::size_t>(hi - entries.begin())};
+    }
+    // Per support: its edges among the three (0 or 2 for a cocycle).
+    for (int k = 0; k < 3; ++k)
+      for (std::size_t q = range[static_cast<std::size_t>(k)].first; q < range[static_cast<std::size_t>(k)].second; ++q) {
+        const Entry& a = entries[q];
+        int count = 1;
+        const Entry* other = nullptr;
+        int other_k = -1;
+        bool seen_before = false;
+        for (int k2 = 0; k2 < 3; ++k2) {
+          if (k2 == k)
+            continue;
+          for (std::size_t q2 = range[static_cast<std::size_t>(k2)].first; q2 < range[static_cast<std::size_t>(k2)].second; ++q2)
+            if (entries[q2].cut == a.cut) {
+              ++count;
+              other = &entries[q2];
+              other_k = k2;
+              seen_before |= k2 < k;
+            }
+        }
+        if (count != 2) {
+          bad[static_cast<std::size_t>(a.cut)] = 1;
+          continue;
+        }
+        if (seen_before)
+          continue; // (the pair is handled once, from its first edge)
+        const int ia = static_cast<int>(first[static_cast<std::size_t>(a.cut)]) + a.index;
+        const int ib = static_cast<int>(first[static_cast<std::size_t>(other->cut)]) + other->index;
+        // sigma_a s_a + sigma_b s_b = 0: opposite signs when sigma_a = sigma_b.
+        const int want = sigma(t[static_cast<std::size_t>(k)]) == sigma(t[static_cast<std::size_t>(other_k)]) ? 1 : 0;
+        int pa, pb;
+        const int ra = find(ia, pa), rb = find(ib, pb);
+        if (ra == rb) {
+          if ((pa ^ pb) != want)
+            bad[static_cast<std::size_t>(a.cut)] = 1;
+        }
+        else {
+          parent[static_cast<std::size_t>(rb)] = ra;
+          par[static_cast<std::size_t>(rb)] = static_cast<unsigned char>(pa ^ pb ^ want);
+        }
+      }
+  }
+  for (std::size_t j = 0; j < cuts.size(); ++j) {
+    cuts[j].ok = !bad[j];
+    if (!cuts[j].ok)
+      continue;
+    for (std::size_t k = 0; k < cuts[j].edges.size(); ++k) {
+      int p;
+      find(static_cast<int>(first[j] + k), p);
+      OrientedCut::Edge& ed = cuts[j].edges[k];
+      // Sign +1: along the global orientation (lower global vertex id first).
+      const bool along = comp.vertices[static_cast<std::size_t>(ed.from)] < comp.vertices[static_cast<std::size_t>(ed.to)];
+      if (along == (p == 1)) {
+        // Reverse: the arc to -> from.
+        std::swap(ed.from, ed.to);
+        int back = -1;
+        for (int i = comp.offsets[static_cast<std::size_t>(ed.from)]; i < comp.offsets[static_cast<std::size_t>(ed.from) + 1]; ++i)
+          if (comp.arcs[static_cast<std::size_t>(i)].edge == ed.le) {
+            back = i;
+            break;
+          }
+        ed.arc = back;
+      }
+    }
+  }
+}
+
+/** A lower bound on every closed walk of one class by a circle-valued potential (a "cut
+ *  certificate"). Let z be a Z2 cocycle representing the class (a walk has z odd iff it
+ *  is of the class: pairs to 1 with it) and z~ an integer cocycle equal to z mod 2
+ *  (orientCuts). A walk with z odd has <z~, walk> odd, so non-zero. If a potential phi
+ *  on the vertices has phi(y) - phi(x) <= |xy| - T z~(x -> y) on every arc, summing
+ *  around a closed walk C gives |C| >= T <z~, C>, and with C reversed, |C| >= T
+ *  |<z~, C>| >= T: every walk of the class is at least T long (phi / T, mod 1, maps K_d
+ *  onto a circle of circumference T, 1-Lipschitz, winding once around each such walk).
+ *  Such a phi exists iff no closed walk C is shorter than T |<z~, C>|; the shortest
+ *  paths from "anywhere" (0 at every vertex) with the arc weights |xy| - T z~(x -> y),
+ *  negative along the support's orientation, are one: a label-correcting search (a
+ *  Dijkstra that takes vertices again when they improve). When there is no such phi,
+ *  the search's parent pointers close a cycle C with |C| < T <z~, C>; with <z~, C> = 1,
+ *  a walk of the class shorter than T (returned). With T at the lightest candidate of
+ *  the class (a torus's meridian: every loop around the tube is about as long, so a
+ *  level's roots all search about as far), the search touches the vertices within T of
+ *  the support, once each when no walk is much shorter. */
+class alignas(64) CutCertificate
+{
+public:
+  explicit CutCertificate(const Component& comp)
+    : c_(comp)
+    , n_(comp.vertices.size())
+    , phi_(n_, 0.0)
+    , parent_(n_, -1)
+    , parent_arc_(n_, -1)
+    , mark_(n_, 0)
+    , in_cut_((comp.num_edges + 63) / 64, 0)
+    , debug_(std::getenv("PCL_LOOPS_DEBUG") != nullptr)
+  {}
+
+  enum Outcome
+  {
+    kCertified, // every walk of the class is at least *lower long
+    kShorter,   // a closed walk C through *vertex, *length < T <z~, C> long (pairing())
+    kFailed     // neither (the orientation's walks with |<z~, C>| > 1, or too much work)
+  };
+
+  /** Runs at \a T; \a min_edge, \a max_edge: the complex's shortest and longest edge
+   *  (for the rounding bound); at most \a budget vertices taken from the queue (kFailed
+   *  past that). */
+  Outcome
+  run(const OrientedCut& cut, double T, double min_edge, double max_edge, std::size_t budget, int* vertex,
+      double* length, double* lower)
+  {
+    budget_ = budget;
+    for (int v : touched_) {
+      phi_[static_cast<std::size_t>(v)] = 0.0;
+      parent_[static_cast<std::size_t>(v)] = -1;
+    }
+    touched_.clear();
+    heap_.clear();
+    cut_ = &cut;
+    for (const OrientedCut::Edge& e : cut.edges)
+      in_cut_[static_cast<std::size_t>(e.le) >> 6] |= std::uint64_t(1) << (e.le & 63);
+    const Outcome out = search(T, min_edge, max_edge, vertex, length, lower);
+    for (const OrientedCut::Edge& e : cut.edges)
+      in_cut_[static_cast<std::size_t>(e.le) >> 6] = 0;
+    return out;
+  }
+
+  std::size_t
+  popped() const
+  {
+    return popped_;
+  }
+
+private:
+  using Item = std::pair<double, int>;
+
+  /** z~ on the arc \a i, which leaves \a x. */
+  int
+  zOf(int x, int i) const
+  {
+    const Component::Arc& a = c_.arcs[static_cast<std::size_t>(i)];
+    if (!((in_cut_[static_cast<std::size_t>(a.edge) >> 6] >> (a.edge & 63)) & 1))
+      return 0;
+    const auto it = std::lower_bound(cut_->edges.begin(), cut_->edges.end(), a.edge,
+                                     [](const OrientedCut::Edge& e, int le) { return e.le < le; });
+    return it->from == x ? 1 : -1;
+  }
+
+  void
+  push(double d, int v)
+  {
+    heap_.emplace_back(d, v);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<Item>());
+  }
+
+  /** A cycle of the parent pointers (a vertex on it), or -1. */
+  int
+  parentCycle()
+  {
+    int found = -1;
+    int walk = 0;
+    marked_.clear();
+    for (int v : touched_) {
+      if (mark_[static_cast<std::size_t>(v)] != 0)
+        continue;
+      ++walk;
+      int x = v;
+      while (x >= 0 && mark_[static_cast<std::size_t>(x)] == 0) {
+        mark_[static_cast<std::size_t>(x)] = walk;
+        marked_.push_back(x); // (a parent may be a vertex never improved: not touched)
+        x = parent_[static_cast<std::size_t>(x)];
+      }
+      if (x >= 0 && mark_[static_cast<std::size_t>(x)] == walk) {
+        found = x;
+        break;
+      }
+    }
+    for (int v : marked_)
+      mark_[static_cast<std::size_t>(v)] = 0;
+    return found;
+  }
+
+  Outcome
+  search(double T, double min_edge, double max_edge, int* vertex, double* length, double* lower)
+  {
+    auto touch = [&](int v) {
+      if (parent_[static_cast<std::size_t>(v)] < 0 && phi_[static_cast<std::size_t>(v)] == 0.0)
+        touched_.push_back(v);
+    };
+    for (const OrientedCut::Edge& e : cut_->edges) {
+      const double w = e.len - T;
+      if (w < phi_[static_cast<std::size_t>(e.to)]) {
+        touch(e.to);
+        phi_[static_cast<std::size_t>(e.to)] = w;
+        parent_[static_cast<std::size_t>(e.to)] = e.from;
+        parent_arc_[static_cast<std::size_t>(e.to)] = e.arc;
+        push(w, e.to);
+      }
+    }
+    const std::size_t max_pops = budget_;
+    std::size_t pops = 0, next_check = 64;
+    double most = 0; // max |phi|
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), std::greater<Item>());
+      const Item top = heap_.back();
+      heap_.pop_back();
+      const int x = top.second;
+      const std::size_t xs = static_cast<std::size_t>(x);
+      if (top.first > phi_[xs])
+        continue;
+      ++pops;
+      ++popped_;
+      most = std::max(most, -top.first);
+      if (pops >= next_check) {
+        const int on_cycle = parentCycle();
+        if (on_cycle >= 0)
+          return closeCycle(on_cycle, T, vertex, length);
+        if (pops > max_pops)
+          return kFailed;
+        next_check = pops + std::max<std::size_t>(64, touched_.size());
+      }
+      const double dx = top.first;
+      for (int i = c_.offsets[xs]; i < c_.offsets[xs + 1]; ++i) {
+        const Component::Arc& a = c_.arcs[static_cast<std::size_t>(i)];
+        const int z = zOf(x, i);
+        const double nd = dx + (z == 0 ? a.len : a.len - T * z);
+        const std::size_t ys = static_cast<std::size_t>(a.to);
+        if (nd < phi_[ys]) {
+          // A closed walk shorter than T <z~, C> crosses the support along its
+          // orientation: when such an arc improves y and y is an ancestor of x, the
+          // parent pointers close one (Dijkstra's order takes the shortest wrap first).
+          bool closes = false;
+          if (z == 1) {
+            std::size_t steps = 0;
+            for (int q = x; q >= 0 && steps <= n_; q = parent_[static_cast<std::size_t>(q)], ++steps)
+              if (q == a.to) {
+                closes = true;
+                break;
+              }
+          }
+          touch(a.to);
+          phi_[ys] = nd;
+          parent_[ys] = x;
+          parent_arc_[ys] = i;
+          if (closes)
+            return closeCycle(a.to, T, vertex, length);
+          push(nd, a.to);
+        }
+      }
+    }
+    const int on_cycle = parentCycle(); // (a cycle of exactly zero weight stays)
+    if (on_cycle >= 0)
+      return closeCycle(on_cycle, T, vertex, length);
+    // Rounding: each arc's inequality holds up to the error of one subtraction and one
+    // addition, at most 2^-52 (|phi| + T + longest edge); a closed walk shorter than T
+    // has fewer than T / min_edge + 1 edges (and a shortest one is simple: at most n).
+    const double per_arc = std::ldexp(most + T + std::max(max_edge, T), -52);
+    const double edges = std::min(static_cast<double>(n_), min_edge > 0 ? T / min_edge + 1 : static_cast<double>(n_));
+    *lower = T - edges * per_arc;
+    return kCertified;
+  }
+
+  Outcome
+  closeCycle(int x0, double T, int* vertex, double* length)
+  {
+    double len = 0;
+    int pairing = 0;
+    int y = x0;
+    std::size_t steps = 0;
+    do {
+      const int p = parent_[static_cast<std::size_t>(y)];
+      const int i = parent_arc_[static_cast<std::size_t>(y)];
+      len += c_.arcs[static_cast<std::size_t>(i)].len;
+      pairing += zOf(p, i);
+      y = p;
+    } while (y != x0 && ++steps <= n_);
+    if (debug_)
+      std::fprintf(stderr, "      parent cycle: %zu arcs, length %.9g, pairing %d, T %.9g\n", steps + 1, len, pairing, T);
+    if (y != x0 || pairing < 1 || !(len < T * pairing))
+      return kFailed;
+    // The heads of its crossings along the orientation (where it enters the support's
+    // positive side), up to kHeads spread along it: with pairing k > 1 (k wraps, on
+    // average shorter than T: the walks of the class are then all about as long, like
+    // a torus's meridians) the caller looks for a shorter walk of the class through
+    // them.
+    heads_.clear();
+    y = x0;
+    do {
+      const int p = parent_[static_cast<std::size_t>(y)];
+      if (zOf(p, parent_arc_[static_cast<std::size_t>(y)]) == 1)
+        heads_.push_back(y);
+      y = p;
+    } while (y != x0);
+    if (heads_.size() > kHeads) {
+      std::vector<int> spread;
+      for (std::size_t q = 0; q < kHeads; ++q)
+        spread.push_back(heads_[q * heads_.size() / kHeads]);
+      heads_.swap(spread);
+    }
+    pairing_ = pairing;
+    *vertex = x0;
+    *length = len;
+    return kShorter;
+  }
+
+public:
+  /** After kShorter: the closed walk's pairing <z~, C> (1: a walk of the class shorter
+   *  than T) and the heads of its crossings. */
+  int
+  pairing() const
+  {
+    return pairing_;
+  }
+  const std::vector<int>&
+  heads() const
+  {
+    return heads_;
+  }
+
+private:
+  static constexpr std::size_t kHeads = 4;
+  std::vector<int> heads_;
+  int pairing_ = 0;
+
+  const Component& c_;
+  std::size_t n_;
+  std::vector<double> phi_;
+  std::vector<int> parent_;
+  std::vector<int> parent_arc_;
+  std::vector<int> mark_;
+  std::vector<std::uint64_t> in_cut_;
+  std::vector<int> touched_;
+  std::vector<int> marked_;
+  std::vector<Item> heap_;
+  const OrientedCut* cut_ = nullptr;
+  std::size_t popped_ = 0;
+  std::size_t budget_ = 0;
+  bool debug_ = false;
+};
+
 } // namespace
 
 void
@@ -2479,9 +2938,13 @@ computeShortestBasis(const LoopComplex& c,
       // A linear map of the class space (T[id]: the image of e_id, Wn words; m classes)
       // applied to the annotation, the trees' potentials and the pool (candidates that
       // vanish are dropped: in the quotient by span(A) they are in span(A)).
+      // The lightest candidate's weight when cut certificates last failed in this class
+      // space (-1: none); they are not tried again there unless it drops.
+      double cut_failed_at = -1;
       auto transformClasses = [&](const std::vector<Word>& T, std::size_t Wn, int m) {
         projectAnnotation(comp, T, Wn, m);
         supports_valid_for_K = -1;
+        cut_failed_at = -1;
         auto project = [&](const Word* x, Word* y) {
           std::fill(y, y + Wn, Word(0));
           for (std::size_t w = 0; w < Wq; ++w)
@@ -2512,6 +2975,156 @@ computeShortestBasis(const LoopComplex& c,
         Wq = Wn;
         basis = greedyBasis(pool, Wq, gq);
         L = basis.back().first.weight;
+      };
+      // Accepts the first \a next loops of the greedy basis (certified) and projects the
+      // classes onto the quotient by them (their echelon form, whose pivots are the
+      // largest ids, resolves the quotient map).
+      auto acceptPrefix = [&](std::size_t next) {
+        for (std::size_t i = 0; i < next; ++i)
+          accepted.push_back(basis[i].first);
+        Echelon ech(Wq, static_cast<std::size_t>(gq));
+        std::vector<Word> row(Wq);
+        for (std::size_t i = 0; i < next; ++i) {
+          row = basis[i].second;
+          if (ech.reduce(row.data()))
+            ech.add(row.data());
+        }
+        std::vector<std::vector<int>> sparse_rows;
+        std::vector<int> pivot_row;
+        ech.toSparse(sparse_rows, pivot_row);
+        std::size_t Wn = 0;
+        int m = 0;
+        const std::vector<Word> T = quotientFromEchelon(sparse_rows, pivot_row, gq, Wn, m);
+        transformClasses(T, Wn, m);
+      };
+      // Cut certificates (CutCertificate) for every class left: how many loops of the
+      // greedy basis they certify (0: not shown for every class). Class j's cocycle is
+      // bit j of its chosen representative a'_t (t = pick[j], one word: at most
+      // kCutClasses classes). A walk whose class is not in span(A) has some bit j, so
+      // if every walk with bit j is at least lb_j long, every such walk is at least
+      // min_j lb_j, and the greedy loops up to that are loops of a shortest basis (as a
+      // level's). Each certificate runs at the lightest candidate's weight w0; when its
+      // search closes a shorter walk of the class, a tree from a vertex on it (radius
+      // half its length: the walk is the sum of tree cycles no heavier than it, one of
+      // them with bit j) gives lighter candidates, and the certificates go on from the
+      // new w0 (those shown for a higher T stay).
+      const double min_edge = c.edges.empty() ? 0.0 : c.edges.front().length;
+      const double max_edge = c.edges.empty() ? 0.0 : c.edges.back().length;
+      auto certifyAttempt = [&]() -> std::size_t {
+        std::vector<OrientedCut> cuts(static_cast<std::size_t>(gq));
+        for (int t = 0; t < K; ++t) {
+          Word mask = 0;
+          for (int j = 0; j < gq; ++j)
+            if (pick[static_cast<std::size_t>(j)] == t)
+              mask |= Word(1) << j;
+          if (!mask)
+            continue;
+          const Word* Pt = P[static_cast<std::size_t>(t)].data();
+          for (int x = 0; x < nc; ++x)
+            for (int i = comp.offsets[static_cast<std::size_t>(x)]; i < comp.offsets[static_cast<std::size_t>(x) + 1]; ++i) {
+              const Component::Arc& a = comp.arcs[static_cast<std::size_t>(i)];
+              if (a.to < x)
+                continue;
+              Word ae = 0;
+              ts.xorAnnotation(a.edge, &ae);
+              for (Word bits = (Pt[static_cast<std::size_t>(x)] ^ Pt[static_cast<std::size_t>(a.to)] ^ ae) & mask; bits;
+                   bits &= bits - 1)
+                cuts[static_cast<std::size_t>(__builtin_ctzll(bits))].edges.push_back({a.edge, x, a.to, i, a.len});
+            }
+        }
+        for (OrientedCut& cut : cuts)
+          std::sort(cut.edges.begin(), cut.edges.end(),
+                    [](const OrientedCut::Edge& p, const OrientedCut::Edge& q) { return p.le < q.le; });
+        orientCuts(c, comp, cuts);
+        for (const OrientedCut& cut : cuts)
+          if (!cut.ok || cut.edges.empty()) {
+            if (debug)
+              std::fprintf(stderr, "    cut certificates: a support of %zu edges not oriented\n", cut.edges.size());
+            ++out.stats.cut_failures;
+            return 0;
+          }
+        CutCertificate cert(comp);
+        std::vector<double> lb(static_cast<std::size_t>(gq), -kInf);
+        bool done = false;
+        for (int round = 0; round < kCutRounds && !done; ++round) {
+          const double w0 = basis.front().first.weight;
+          const double want = w0 / (1 + kCutTol);
+          int j = -1;
+          for (int q = 0; q < gq && j < 0; ++q)
+            if (!(lb[static_cast<std::size_t>(q)] >= want))
+              j = q;
+          if (j < 0) {
+            done = true;
+            break;
+          }
+          int x0 = -1;
+          double len0 = 0, lower = 0;
+          ++out.stats.cut_runs;
+          // Per search at most kCutRunPasses n vertices from the queue, and kCutPasses n
+          // over the class space's certificates.
+          const std::size_t spent = cert.popped();
+          const std::size_t total = kCutPasses * static_cast<std::size_t>(nc) + 1024;
+          if (spent >= total)
+            break;
+          const std::size_t budget = std::min(kCutRunPasses * static_cast<std::size_t>(nc) + 1024, total - spent);
+          const auto outcome = cert.run(cuts[static_cast<std::size_t>(j)], w0 * (1 - kCutMargin), min_edge, max_edge,
+                                        budget, &x0, &len0, &lower);
+          if (debug)
+            std::fprintf(stderr, "    cut certificate: class %d at %.9g: %s (length %.9g, bound %.12g), %zu taken so far\n", j, w0,
+                         outcome == CutCertificate::kCertified ? "shown" : outcome == CutCertificate::kShorter ? "shorter walk" : "failed",
+                         len0, lower, cert.popped());
+          if (outcome == CutCertificate::kCertified) {
+            lb[static_cast<std::size_t>(j)] = lower;
+            if (!(lower >= want))
+              break; // (rounding too large to show it)
+          }
+          else if (outcome == CutCertificate::kShorter) {
+            if (cert.pairing() == 1) {
+              out.stats.settled_vertices += ts.run(x0, len0 / 2 * (1 + 1e-9), &pool, nullptr, &out.stats.candidates);
+              ++out.stats.cut_trees;
+            }
+            else
+              // Several wraps shorter than T each on average: trees from the heads of
+              // its crossings (radius T / 2: they find any walk of the class through
+              // them shorter than T).
+              for (int h : cert.heads()) {
+                out.stats.settled_vertices += ts.run(h, w0 / 2, &pool, nullptr, &out.stats.candidates);
+                ++out.stats.cut_trees;
+              }
+            basis = greedyBasis(pool, Wq, gq);
+            L = basis.back().first.weight;
+            if (!(basis.front().first.weight < w0))
+              break;
+          }
+          else
+            break;
+        }
+        out.stats.cut_settled += cert.popped();
+        if (!done) {
+          ++out.stats.cut_failures;
+          return 0;
+        }
+        double lambda = kInf;
+        for (double v : lb)
+          lambda = std::min(lambda, v);
+        std::size_t next = 0;
+        while (next < basis.size() && basis[next].first.weight <= lambda * (1 + kCutTol))
+          ++next;
+        if (debug)
+          std::fprintf(stderr, "    cut certificates: %zu of %d loops certified up to %.6g, %.1f ms\n", next, gq, lambda,
+                       msSince(t1));
+        return next;
+      };
+      auto certifyByCuts = [&]() -> std::size_t {
+        if (Wq != 1 || gq > kCutClasses || basis.empty() || static_cast<std::size_t>(nc) > options.cut_certificate_max_vertices ||
+            static_cast<std::size_t>(nc) < options.cut_certificate_min_vertices)
+          return 0;
+        if (cut_failed_at >= 0 && !(basis.front().first.weight < cut_failed_at))
+          return 0;
+        const std::size_t next = certifyAttempt();
+        if (next == 0)
+          cut_failed_at = basis.front().first.weight;
+        return next;
       };
       while (true) {
         std::fill(lower_next.begin(), lower_next.end(), 0.0);
@@ -2738,6 +3351,20 @@ computeShortestBasis(const LoopComplex& c,
                 std::fprintf(stderr, " %zu%s", count[static_cast<std::size_t>(t * gq + j)], t == pick[static_cast<std::size_t>(j)] ? "*" : "");
               std::fprintf(stderr, "\n");
             }
+        }
+        if (options.cut_certificates) {
+          const std::size_t next = certifyByCuts();
+          if (next > 0) {
+            out.stats.cut_certified += next;
+            if (next >= basis.size()) {
+              for (const auto& b : basis)
+                accepted.push_back(b.first);
+              break;
+            }
+            rho = nextLevelRadius(rho, basis[next].first.weight, L, gq - static_cast<int>(next));
+            acceptPrefix(next);
+            continue;
+          }
         }
         // Far-cut bounds. A closed walk with bit j contains an edge of the support of
         // bit j of every tree's representative, so through root r it is at least
@@ -3200,24 +3827,7 @@ computeShortestBasis(const LoopComplex& c,
         rho = nextLevelRadius(rho, w_next, L, gq - static_cast<int>(next));
         if (next == 0)
           continue;
-        for (std::size_t i = 0; i < next; ++i)
-          accepted.push_back(basis[i].first);
-        // Project onto the quotient by the certified classes (their echelon form, whose
-        // pivots are the largest ids, resolves the quotient map).
-        Echelon ech(Wq, static_cast<std::size_t>(gq));
-        std::vector<Word> row(Wq);
-        for (std::size_t i = 0; i < next; ++i) {
-          row = basis[i].second;
-          if (ech.reduce(row.data()))
-            ech.add(row.data());
-        }
-        std::vector<std::vector<int>> sparse_rows;
-        std::vector<int> pivot_row;
-        ech.toSparse(sparse_rows, pivot_row);
-        std::size_t Wn = 0;
-        int m = 0;
-        const std::vector<Word> T = quotientFromEchelon(sparse_rows, pivot_row, gq, Wn, m);
-        transformClasses(T, Wn, m);
+        acceptPrefix(next);
       }
       basis.clear();
       for (const auto& a : accepted)

@@ -588,6 +588,9 @@ struct CaseInfo
   std::size_t capped_roots = 0; // roots whose trees the class caps shortened
   std::size_t excluding_roots = 0; // searches that left out an earlier root
   std::size_t sparse_excluding_roots = 0; // the same in the rerun through the sparse level
+  std::size_t cut_certified = 0; // loops shown by cut certificates
+  std::size_t cut_trees = 0;     // trees from the shorter walks their searches closed
+  std::size_t cut_failures = 0;  // levels where they gave up (and the roots ran)
 };
 
 /** Checks of the pairs that need no threshold sweep. */
@@ -658,10 +661,14 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
   // ---- exact shortest basis
   ShortestBasisResult res;
   ShortestBasisOptions opt;
+  opt.cut_certificate_min_vertices = 0; // (these complexes are small)
   computeShortestBasis(k, opt, res);
   if (info) {
     info->capped_roots = res.stats.capped_roots;
     info->excluding_roots = res.stats.excluding_roots;
+    info->cut_certified = res.stats.cut_certified;
+    info->cut_trees = res.stats.cut_trees;
+    info->cut_failures = res.stats.cut_failures;
   }
   if (!res.exact)
     errors.push_back("exact mode reports exact == false");
@@ -886,6 +893,11 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     // Half of the time without the root exclusion (on in the main run above).
     if (uniformInt(*rng, 0, 1) == 1)
       o2.root_exclusion = false;
+    // Half of the time without the cut certificates (on in the main run above): the
+    // levels' roots then certify every loop.
+    o2.cut_certificate_min_vertices = 0;
+    if (uniformInt(*rng, 0, 1) == 1)
+      o2.cut_certificates = false;
     ShortestBasisResult r2;
     computeShortestBasis(k, o2, r2);
     if (info && o2.dense_words_max == 0)
@@ -905,6 +917,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
                        (o2.parallel_min_vertices == 0 ? " (" + std::to_string(o2.threads) + " workers)" : std::string()) +
                        (o2.class_caps ? "" : " (no class caps)") +
                        (o2.root_exclusion ? "" : " (no root exclusion)") +
+                       (o2.cut_certificates ? "" : " (no cut certificates)") +
                        ": expected lengths " + fmtList(ref.weights) + ", got " + fmtList(l2));
     if (!independentModBoundaries(k, r2.loops))
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +
@@ -1276,6 +1289,8 @@ TEST(BruteForce, RandomComplexesAgainstReference)
   int max_g = 0, num_cases = 0, failures = 0, approx_longer = 0;
   std::size_t capped_roots = 0, excluding_roots = 0, sparse_excluding_roots = 0;
   int capped_cases = 0, excluding_cases = 0, sparse_excluding_cases = 0;
+  std::size_t cut_certified = 0;
+  int cut_cases = 0, cut_tree_cases = 0, cut_failure_cases = 0;
   std::map<int, int> dims;
   std::map<std::string, int> kinds;
   std::map<std::string, std::array<int, 4>> kind_g; // g = 0, 1, 2..5, > 5
@@ -1336,6 +1351,10 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     excluding_cases += info.excluding_roots > 0;
     sparse_excluding_roots += info.sparse_excluding_roots;
     sparse_excluding_cases += info.sparse_excluding_roots > 0;
+    cut_certified += info.cut_certified;
+    cut_cases += info.cut_certified > 0;
+    cut_tree_cases += info.cut_trees > 0;
+    cut_failure_cases += info.cut_failures > 0;
     if (info.components_with_loops > 1)
       ++multi_component_loops;
     if (!errors.empty()) {
@@ -1364,6 +1383,9 @@ TEST(BruteForce, RandomComplexesAgainstReference)
          << "; root exclusion: " << excluding_roots << " searches in " << excluding_cases
          << " complexes (sparse first level: " << sparse_excluding_roots << " in "
          << sparse_excluding_cases << ")"
+         << "; cut certificates: " << cut_certified << " loops in " << cut_cases
+         << " complexes (trees from shorter walks in " << cut_tree_cases << ", given up in "
+         << cut_failure_cases << ")"
          << "; dimensions:";
   for (const auto& [dim, c] : dims)
     report << " " << dim << ":" << c;
@@ -1389,6 +1411,9 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     EXPECT_GE(capped_cases, 20); // the caps' path is reached, and checked above
     EXPECT_GE(excluding_cases, 20); // so is the root exclusion's, on both kinds of level
     EXPECT_GE(sparse_excluding_cases, 20);
+    EXPECT_GE(cut_cases, 20); // the certificates' path, its shorter walks and its fallback
+    EXPECT_GE(cut_tree_cases, 5);
+    EXPECT_GE(cut_failure_cases, 5);
   }
   EXPECT_EQ(failures, 0);
 }

@@ -276,7 +276,8 @@ plainBasis(const LoopComplex& k)
  *  (every shortest basis of a matroid has the same sorted weights), and the same loops
  *  for every worker count. Returns the runs' stats. */
 static std::vector<ShortestBasisStats>
-expectPlainBasisForEveryWorkerCount(const LoopComplex& k, const ShortestBasisResult& ref, const std::string& where)
+expectPlainBasisForEveryWorkerCount(const LoopComplex& k, const ShortestBasisResult& ref, const std::string& where,
+                                    bool cut_certificates = true)
 {
   double ref_total = 0;
   for (const auto& l : ref.loops)
@@ -288,6 +289,7 @@ expectPlainBasisForEveryWorkerCount(const LoopComplex& k, const ShortestBasisRes
     o.threads = threads;
     o.parallel_min_vertices = 0;
     o.overlap_min_vertices = 0; // the tracing and the trees' overlap on the workers too
+    o.cut_certificates = cut_certificates;
     ShortestBasisResult r;
     computeShortestBasis(k, o, r);
     stats.push_back(r.stats);
@@ -470,7 +472,15 @@ TEST(Shapes, PerClassBoundsSkipRootsAndKeepTheBasisExact)
   EXPECT_LT(ref.loops[0].length, M_PI * r0 * 1.02);
   EXPECT_GT(ref.loops[0].length, 0.6 * M_PI * r0);
 
-  const auto stats = expectPlainBasisForEveryWorkerCount(k, ref, "varying tube");
+  // (Without the cut certificates, which show both loops here before any level runs.)
+  const auto stats = expectPlainBasisForEveryWorkerCount(k, ref, "varying tube", false);
   for (std::size_t i = 0; i < stats.size(); ++i)
     EXPECT_GT(stats[i].class_skipped_roots, 0u) << "run " << i;
+  // With them: the same loops, both shown by certificates, no level's roots searched.
+  const auto cut_stats = expectPlainBasisForEveryWorkerCount(k, ref, "varying tube, cut certificates");
+  for (std::size_t i = 0; i < cut_stats.size(); ++i) {
+    EXPECT_EQ(cut_stats[i].cut_certified, 2u) << "run " << i;
+    EXPECT_EQ(cut_stats[i].phase2_roots, 0u) << "run " << i;
+    EXPECT_EQ(cut_stats[i].cut_failures, 0u) << "run " << i;
+  }
 }

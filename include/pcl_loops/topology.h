@@ -133,6 +133,26 @@ struct ShortestBasisOptions
    *  than 8 classes (or one tree). Does not change the result, only the time (false:
    *  every root searches the whole complex). */
   bool root_exclusion = true;
+  /** \brief On levels with at most 8 classes left, first try to show the lightest
+   *  candidates shortest by cut certificates: per class, a circle-valued potential
+   *  (an integer orientation of a cocycle of the class, and distances with the arc
+   *  weights |xy| - T z(x -> y)) proves every loop of the class at least T long, for
+   *  one search over the vertices within T of the cocycle's support instead of one
+   *  tree per root of the level. Loops within a relative 1e-10 of such a bound count as
+   *  ties of it (the bound is shown up to rounding). false: the levels' root searches
+   *  only. */
+  bool cut_certificates = true;
+  /** \brief Components with more vertices than this skip the cut certificates. Where a
+   *  class's loops are all about as long (a torus's meridians, a handle's loops), the
+   *  certificate's search converges slowly (walks that wrap around several times
+   *  improve it a little each time): at 4000 points it halved the loop stage of the
+   *  bench's torus at 8 x spacing; at 50k and 300k points it cost more than the levels'
+   *  roots on the mug and on the 300k torus (bench/README.md, "Cut certificates"). */
+  std::size_t cut_certificate_max_vertices = 16384;
+  /** \brief Components with fewer vertices than this skip them too: their levels are
+   *  cheap (one tree, few roots), and each certificate reads all of K_d's triangles to
+   *  orient its cocycle (the bench's mug at 2 x spacing has hundreds of components). */
+  std::size_t cut_certificate_min_vertices = 1024;
 };
 
 /** \brief Work counters of a computeShortestBasis() run (for benchmarks). */
@@ -162,6 +182,14 @@ struct ShortestBasisStats
    *  and of those skipped. */
   std::size_t sparse_probes = 0;
   std::size_t sparse_levels_skipped = 0;
+  /** \brief Cut certificates (ShortestBasisOptions::cut_certificates): searches run,
+   *  vertices they took from their queues, trees grown from the shorter walks they
+   *  closed, loops they certified, and levels where they gave up. */
+  std::size_t cut_runs = 0;
+  std::size_t cut_settled = 0;
+  std::size_t cut_trees = 0;
+  std::size_t cut_certified = 0;
+  std::size_t cut_failures = 0;
   std::size_t settled_vertices = 0;
   std::size_t candidates = 0;
   double annotation_ms = 0.0;
