@@ -2941,6 +2941,7 @@ computeShortestBasis(const LoopComplex& c,
       // The lightest candidate's weight when cut certificates last failed in this class
       // space (-1: none); they are not tried again there unless it drops.
       double cut_failed_at = -1;
+      std::size_t cut_budget = 0; // queue pops the next certificates may take in all
       auto transformClasses = [&](const std::vector<Word>& T, std::size_t Wn, int m) {
         projectAnnotation(comp, T, Wn, m);
         supports_valid_for_K = -1;
@@ -3063,7 +3064,7 @@ computeShortestBasis(const LoopComplex& c,
           // Per search at most kCutRunPasses n vertices from the queue, and kCutPasses n
           // over the class space's certificates.
           const std::size_t spent = cert.popped();
-          const std::size_t total = kCutPasses * static_cast<std::size_t>(nc) + 1024;
+          const std::size_t total = std::min(kCutPasses * static_cast<std::size_t>(nc) + 1024, cut_budget);
           if (spent >= total)
             break;
           const std::size_t budget = std::min(kCutRunPasses * static_cast<std::size_t>(nc) + 1024, total - spent);
@@ -3352,7 +3353,9 @@ computeShortestBasis(const LoopComplex& c,
               std::fprintf(stderr, "\n");
             }
         }
-        if (options.cut_certificates) {
+        if (options.cut_certificates && options.cut_certificate_trigger < 0) {
+          // (Before the level's roots: ShortestBasisOptions::cut_certificate_trigger.)
+          cut_budget = kCutPasses * static_cast<std::size_t>(nc) + 1024;
           const std::size_t next = certifyByCuts();
           if (next > 0) {
             out.stats.cut_certified += next;
@@ -3585,7 +3588,31 @@ computeShortestBasis(const LoopComplex& c,
           level_context = static_cast<int>(ex_contexts.size());
           ex_contexts.emplace_back();
         }
+        std::size_t level_settled = 0, level_searched = 0; // (for the cut certificates)
+        bool cut_tried_here = false;
+        std::size_t cut_next = 0;
         for (std::size_t b0 = 0, b1 = 0; b0 < roots.size(); b0 = b1) {
+          // Cut certificates, once per level, when its searches so far (of
+          // cut_certificate_trigger_roots roots at least) project the rest of its roots
+          // to settle more than cut_certificate_trigger vertices per vertex of the
+          // component (a torus's meridian level: every root grows a long corridor);
+          // they may take half that. Shown, they end the level (its roots' candidates
+          // are in the pool: lighter loops only help); else the level goes on.
+          if (options.cut_certificates && options.cut_certificate_trigger >= 0 && !cut_tried_here &&
+              level_searched >= options.cut_certificate_trigger_roots) {
+            const double projected = level_searched == 0 ? kInf
+                                                         : static_cast<double>(level_settled) /
+                                                               static_cast<double>(level_searched) *
+                                                               static_cast<double>(roots.size() - b0);
+            if (projected > options.cut_certificate_trigger * static_cast<double>(nc)) {
+              cut_tried_here = true;
+              cut_budget = std::isinf(projected) ? kCutPasses * static_cast<std::size_t>(nc) + 1024
+                                                 : static_cast<std::size_t>(projected / 2);
+              cut_next = certifyByCuts();
+              if (cut_next > 0)
+                break;
+            }
+          }
           b1 = std::min(roots.size(), b0 + root_block);
           block.clear();
           // The class caps of this block, c_j capped at the radius (see below): before
@@ -3797,6 +3824,14 @@ computeShortestBasis(const LoopComplex& c,
           basis = greedyBasis(pool, Wq, gq);
           L = basis.back().first.weight;
           radius = std::min(rho, L / 2);
+          // Cut certificates, once per level, when its searches so far (of
+          // cut_certificate_trigger_roots roots at least) project the rest of its roots to settle more than
+          // cut_certificate_trigger vertices per vertex of the component (a torus's meridian level: every root grows a long corridor);
+          // they may take half that. Shown, they end the level (its roots' candidates
+          // are in the pool: lighter loops only help); else the level goes on.
+          for (std::size_t t = 0; t < settled_t.size(); ++t)
+            level_settled += settled_t[t];
+          level_searched += block.size();
         }
         if (level_context >= 0)
           for (int v : ex_set)
@@ -3804,6 +3839,20 @@ computeShortestBasis(const LoopComplex& c,
               ex_contexts[static_cast<std::size_t>(level_context)].push_back(
                   {v, ex_rank[static_cast<std::size_t>(v)], ex_radius[static_cast<std::size_t>(v)]});
         ++out.stats.levels;
+        if (cut_next > 0) {
+          // The level ended by cut certificates: their loops are accepted, not those up
+          // to 2 rho (the level did not run through).
+          out.stats.cut_certified += cut_next;
+          ++out.stats.cut_level_ends;
+          if (cut_next >= basis.size()) {
+            for (const auto& b : basis)
+              accepted.push_back(b.first);
+            break;
+          }
+          rho = nextLevelRadius(rho, basis[cut_next].first.weight, L, gq - static_cast<int>(cut_next));
+          acceptPrefix(cut_next);
+          continue;
+        }
         basis = greedyBasis(pool, Wq, gq);
         L = basis.back().first.weight;
         rho = std::min(rho, L / 2);

@@ -591,6 +591,7 @@ struct CaseInfo
   std::size_t cut_certified = 0; // loops shown by cut certificates
   std::size_t cut_trees = 0;     // trees from the shorter walks their searches closed
   std::size_t cut_failures = 0;  // levels where they gave up (and the roots ran)
+  std::size_t cut_level_ends = 0; // in the rerun: levels they ended mid-way
 };
 
 /** Checks of the pairs that need no threshold sweep. */
@@ -661,7 +662,8 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
   // ---- exact shortest basis
   ShortestBasisResult res;
   ShortestBasisOptions opt;
-  opt.cut_certificate_min_vertices = 0; // (these complexes are small)
+  opt.cut_certificate_min_vertices = 0; // (these complexes are small, their levels cheap)
+  opt.cut_certificate_trigger = -1;
   computeShortestBasis(k, opt, res);
   if (info) {
     info->capped_roots = res.stats.capped_roots;
@@ -896,12 +898,17 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     // Half of the time without the cut certificates (on in the main run above): the
     // levels' roots then certify every loop.
     o2.cut_certificate_min_vertices = 0;
+    // Before every level's roots, or from within the level's root loop.
+    o2.cut_certificate_trigger = uniformInt(*rng, 0, 1) == 1 ? -1.0 : 0.0;
+    o2.cut_certificate_trigger_roots = 0;
     if (uniformInt(*rng, 0, 1) == 1)
       o2.cut_certificates = false;
     ShortestBasisResult r2;
     computeShortestBasis(k, o2, r2);
     if (info && o2.dense_words_max == 0)
       info->sparse_excluding_roots = r2.stats.excluding_roots;
+    if (info)
+      info->cut_level_ends = r2.stats.cut_level_ends;
     std::vector<double> l2;
     for (const auto& l : r2.loops)
       l2.push_back(l.length);
@@ -917,7 +924,9 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
                        (o2.parallel_min_vertices == 0 ? " (" + std::to_string(o2.threads) + " workers)" : std::string()) +
                        (o2.class_caps ? "" : " (no class caps)") +
                        (o2.root_exclusion ? "" : " (no root exclusion)") +
-                       (o2.cut_certificates ? "" : " (no cut certificates)") +
+                       (r2.stats.cut_level_ends > 0 ? " (levels ended by cut certificates)" : "") +
+                       (o2.cut_certificates ? (o2.cut_certificate_trigger < 0 ? "" : " (cut certificates within levels)")
+                                            : " (no cut certificates)") +
                        ": expected lengths " + fmtList(ref.weights) + ", got " + fmtList(l2));
     if (!independentModBoundaries(k, r2.loops))
       errors.push_back("first_phase_radius " + fmt(o2.first_phase_radius) +
@@ -1290,7 +1299,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
   std::size_t capped_roots = 0, excluding_roots = 0, sparse_excluding_roots = 0;
   int capped_cases = 0, excluding_cases = 0, sparse_excluding_cases = 0;
   std::size_t cut_certified = 0;
-  int cut_cases = 0, cut_tree_cases = 0, cut_failure_cases = 0;
+  int cut_cases = 0, cut_tree_cases = 0, cut_failure_cases = 0, cut_level_end_cases = 0;
   std::map<int, int> dims;
   std::map<std::string, int> kinds;
   std::map<std::string, std::array<int, 4>> kind_g; // g = 0, 1, 2..5, > 5
@@ -1355,6 +1364,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     cut_cases += info.cut_certified > 0;
     cut_tree_cases += info.cut_trees > 0;
     cut_failure_cases += info.cut_failures > 0;
+    cut_level_end_cases += info.cut_level_ends > 0;
     if (info.components_with_loops > 1)
       ++multi_component_loops;
     if (!errors.empty()) {
@@ -1385,7 +1395,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
          << sparse_excluding_cases << ")"
          << "; cut certificates: " << cut_certified << " loops in " << cut_cases
          << " complexes (trees from shorter walks in " << cut_tree_cases << ", given up in "
-         << cut_failure_cases << ")"
+         << cut_failure_cases << ", levels ended by them in " << cut_level_end_cases << " reruns)"
          << "; dimensions:";
   for (const auto& [dim, c] : dims)
     report << " " << dim << ":" << c;
@@ -1414,6 +1424,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     EXPECT_GE(cut_cases, 20); // the certificates' path, its shorter walks and its fallback
     EXPECT_GE(cut_tree_cases, 5);
     EXPECT_GE(cut_failure_cases, 5);
+    EXPECT_GE(cut_level_end_cases, 5);
   }
   EXPECT_EQ(failures, 0);
 }

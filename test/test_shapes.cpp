@@ -277,7 +277,7 @@ plainBasis(const LoopComplex& k)
  *  for every worker count. Returns the runs' stats. */
 static std::vector<ShortestBasisStats>
 expectPlainBasisForEveryWorkerCount(const LoopComplex& k, const ShortestBasisResult& ref, const std::string& where,
-                                    bool cut_certificates = true)
+                                    bool cut_certificates = true, double cut_trigger = ShortestBasisOptions{}.cut_certificate_trigger)
 {
   double ref_total = 0;
   for (const auto& l : ref.loops)
@@ -290,6 +290,7 @@ expectPlainBasisForEveryWorkerCount(const LoopComplex& k, const ShortestBasisRes
     o.parallel_min_vertices = 0;
     o.overlap_min_vertices = 0; // the tracing and the trees' overlap on the workers too
     o.cut_certificates = cut_certificates;
+    o.cut_certificate_trigger = cut_trigger;
     ShortestBasisResult r;
     computeShortestBasis(k, o, r);
     stats.push_back(r.stats);
@@ -476,11 +477,20 @@ TEST(Shapes, PerClassBoundsSkipRootsAndKeepTheBasisExact)
   const auto stats = expectPlainBasisForEveryWorkerCount(k, ref, "varying tube", false);
   for (std::size_t i = 0; i < stats.size(); ++i)
     EXPECT_GT(stats[i].class_skipped_roots, 0u) << "run " << i;
-  // With them: the same loops, both shown by certificates, no level's roots searched.
-  const auto cut_stats = expectPlainBasisForEveryWorkerCount(k, ref, "varying tube, cut certificates");
+  // With them before every level's roots: the same loops, both shown by certificates, no
+  // level's roots searched.
+  const auto cut_stats = expectPlainBasisForEveryWorkerCount(k, ref, "varying tube, cut certificates first", true, -1);
   for (std::size_t i = 0; i < cut_stats.size(); ++i) {
     EXPECT_EQ(cut_stats[i].cut_certified, 2u) << "run " << i;
     EXPECT_EQ(cut_stats[i].phase2_roots, 0u) << "run " << i;
     EXPECT_EQ(cut_stats[i].cut_failures, 0u) << "run " << i;
+  }
+  // Tried within a level (after its first 16 roots; by default only where the rest of
+  // them project to settle more than 16 vertices per vertex, which this level does not):
+  // it ends the level with the meridian shown, fewer settled vertices than without them.
+  const auto mid_stats = expectPlainBasisForEveryWorkerCount(k, ref, "varying tube, cut certificates mid-level", true, 0.0);
+  for (std::size_t i = 0; i < mid_stats.size(); ++i) {
+    EXPECT_GE(mid_stats[i].cut_certified, 1u) << "run " << i;
+    EXPECT_LT(mid_stats[i].settled_vertices, stats[i].settled_vertices) << "run " << i;
   }
 }

@@ -153,6 +153,15 @@ struct ShortestBasisOptions
    *  cheap (one tree, few roots), and each certificate reads all of K_d's triangles to
    *  orient its cocycle (the bench's mug at 2 x spacing has hundreds of components). */
   std::size_t cut_certificate_min_vertices = 1024;
+  /** \brief A level tries the certificates once (after cut_certificate_trigger_roots
+   *  of its roots) when its
+   *  searches so far project the rest of its roots to settle more than this many
+   *  vertices per vertex of the component; they may then take half that, and shown,
+   *  end the level. Negative: before every level's roots (for tests). */
+  double cut_certificate_trigger = 16.0;
+  /** \brief ... after this many of its roots (the first blocks, spread over the cover,
+   *  are not all typical). */
+  std::size_t cut_certificate_trigger_roots = 16;
 };
 
 /** \brief Work counters of a computeShortestBasis() run (for benchmarks). */
@@ -190,6 +199,8 @@ struct ShortestBasisStats
   std::size_t cut_trees = 0;
   std::size_t cut_certified = 0;
   std::size_t cut_failures = 0;
+  /** \brief Levels that certificates ended before all their roots ran. */
+  std::size_t cut_level_ends = 0;
   std::size_t settled_vertices = 0;
   std::size_t candidates = 0;
   double annotation_ms = 0.0;
