@@ -2140,6 +2140,7 @@ public:
     , parent_arc_(n_, -1)
     , mark_(n_, 0)
     , in_cut_((comp.num_edges + 63) / 64, 0)
+    , on_cut_((n_ + 63) / 64, 0)
     , debug_(std::getenv("PCL_LOOPS_DEBUG") != nullptr)
   {}
 
@@ -2165,11 +2166,17 @@ public:
     touched_.clear();
     heap_.clear();
     cut_ = &cut;
-    for (const OrientedCut::Edge& e : cut.edges)
+    for (const OrientedCut::Edge& e : cut.edges) {
       in_cut_[static_cast<std::size_t>(e.le) >> 6] |= std::uint64_t(1) << (e.le & 63);
+      for (int v : {e.from, e.to})
+        on_cut_[static_cast<std::size_t>(v) >> 6] |= std::uint64_t(1) << (v & 63);
+    }
     const Outcome out = search(T, min_edge, max_edge, vertex, length, lower);
-    for (const OrientedCut::Edge& e : cut.edges)
+    for (const OrientedCut::Edge& e : cut.edges) {
       in_cut_[static_cast<std::size_t>(e.le) >> 6] = 0;
+      for (int v : {e.from, e.to})
+        on_cut_[static_cast<std::size_t>(v) >> 6] = 0;
+    }
     return out;
   }
 
@@ -2268,9 +2275,10 @@ private:
         next_check = pops + std::max<std::size_t>(64, touched_.size());
       }
       const double dx = top.first;
+      const bool x_on_cut = (on_cut_[xs >> 6] >> (xs & 63)) & 1;
       for (int i = c_.offsets[xs]; i < c_.offsets[xs + 1]; ++i) {
         const Component::Arc& a = c_.arcs[static_cast<std::size_t>(i)];
-        const int z = zOf(x, i);
+        const int z = x_on_cut ? zOf(x, i) : 0;
         const double nd = dx + (z == 0 ? a.len : a.len - T * z);
         const std::size_t ys = static_cast<std::size_t>(a.to);
         if (nd < phi_[ys]) {
@@ -2377,6 +2385,7 @@ private:
   std::vector<int> parent_arc_;
   std::vector<int> mark_;
   std::vector<std::uint64_t> in_cut_;
+  std::vector<std::uint64_t> on_cut_; // vertices with a support edge (few: tested first)
   std::vector<int> touched_;
   std::vector<int> marked_;
   std::vector<Item> heap_;
