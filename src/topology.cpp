@@ -73,8 +73,8 @@ constexpr std::size_t kSparseSample = 16;
  *  cocycle representatives while they have more classes than this (on fewer, the
  *  corridors and far cuts of the trees' own cuts pay more than a thinner support). */
 constexpr int kLabelledMinClasses = 8;
-/** Classes up to which a level first tries cut certificates (CutCertificate), and how
- *  many certificate searches it runs before it gives up on them. */
+/** Classes up to which a level may try cut certificates (CutCertificate), and how many
+ *  certificate searches it runs before it gives up on them. */
 constexpr int kCutClasses = 8;
 constexpr int kCutRounds = 32;
 /** Work limits of the cut certificates, in vertices taken from their queues per vertex of
@@ -2128,7 +2128,9 @@ orientCuts(const LoopComplex& c, const Component& comp, std::vector<OrientedCut>
  *  a walk of the class shorter than T (returned). With T at the lightest candidate of
  *  the class (a torus's meridian: every loop around the tube is about as long, so a
  *  level's roots all search about as far), the search touches the vertices within T of
- *  the support, once each when no walk is much shorter. */
+ *  the support; where the class's walks are all about as long, walks that wrap around
+ *  the cut several times lower phi a little on each pass, so that it may take many
+ *  passes (and gives up at its budget). */
 class alignas(64) CutCertificate
 {
 public:
