@@ -2154,8 +2154,8 @@ public:
   };
 
   /** Runs at \a T; \a min_edge, \a max_edge: the complex's shortest and longest edge
-   *  (for the rounding bound); at most \a budget vertices taken from the queue (kFailed
-   *  past that). */
+   *  (for the rounding bound); kFailed past \a budget vertices taken from the queue
+   *  (checked with the parent pointers' cycle check, every max(64, touched) of them). */
   Outcome
   run(const OrientedCut& cut, double T, double min_edge, double max_edge, std::size_t budget, int* vertex,
       double* length, double* lower)
