@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
@@ -90,10 +91,61 @@ positiveTriangles(const LoopComplex& c, std::vector<char>& positive)
   };
   const int outside = static_cast<int>(c.tetrahedra.size());
   std::vector<std::array<int, 2>> coface(nt, {-1, -1});
-  // The tetrahedra in batches: each step's random reads (the group starts, the groups,
-  // the coface slots) are prefetched for the whole batch before they are used, so their
-  // cache misses overlap instead of queueing one after another. The slots are filled in
-  // the same order as one tetrahedron at a time.
+  // Three of a tetrahedron's four faces have its smallest vertex a = v[0] as theirs, and
+  // the tetrahedra are sorted, so those of one a come one after another: a small
+  // open-addressing table of a's group (its keys (b, x) -> triangle id), built once per
+  // a and kept in cache, answers those three in a probe or two (a scan of the group,
+  // tens of entries long around the vertices with many tetrahedra, took two thirds of
+  // this function before). The fourth face, (v[1], v[2], v[3]), is looked up in v[1]'s
+  // group as before.
+  auto pack = [](int b, int x) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(b)) << 32) |
+           static_cast<std::uint32_t>(x);
+  };
+  constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
+  std::vector<std::uint64_t> table_key(64, kEmpty);
+  std::vector<int> table_id(64, -1);
+  std::size_t table_mask = 0;
+  int table_group = -1;
+  auto slot = [&](std::uint64_t key) {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & table_mask;
+  };
+  auto fillTable = [&](int a) {
+    const std::size_t size =
+        static_cast<std::size_t>(start[static_cast<std::size_t>(a) + 1] - start[static_cast<std::size_t>(a)]);
+    std::size_t cap = 16;
+    while (cap < 2 * size)
+      cap <<= 1;
+    if (table_key.size() < cap) {
+      table_key.resize(cap);
+      table_id.resize(cap);
+    }
+    table_mask = cap - 1;
+    std::fill(table_key.begin(), table_key.begin() + static_cast<std::ptrdiff_t>(cap), kEmpty);
+    for (const Key* k = keys.data() + start[static_cast<std::size_t>(a)];
+         k != keys.data() + start[static_cast<std::size_t>(a) + 1]; ++k) {
+      const std::uint64_t key = pack(k->b, k->x);
+      std::size_t h = slot(key);
+      while (table_key[h] != kEmpty)
+        h = (h + 1) & table_mask;
+      table_key[h] = key;
+      table_id[h] = k->id;
+    }
+    table_group = a;
+  };
+  auto inTable = [&](int b, int x) -> int {
+    const std::uint64_t key = pack(b, x);
+    for (std::size_t h = slot(key);; h = (h + 1) & table_mask) {
+      if (table_key[h] == key)
+        return table_id[h];
+      if (table_key[h] == kEmpty)
+        return -1;
+    }
+  };
+  // The tetrahedra in batches: the random reads of the fourth faces' lookups (the
+  // group starts, the groups) and the coface slots are prefetched for the whole batch
+  // before they are used, so their cache misses overlap instead of queueing one after
+  // another. The slots are filled in the same order as one tetrahedron at a time.
   constexpr std::size_t kBatch = 32;
   std::array<int, 4 * kBatch> face_id{};
   const std::size_t ntet = c.tetrahedra.size();
@@ -102,23 +154,21 @@ positiveTriangles(const LoopComplex& c, std::vector<char>& positive)
     for (std::size_t k = k0; k < k1; ++k)
       __builtin_prefetch(&start[static_cast<std::size_t>(c.tetrahedra[k][1])]);
     for (std::size_t k = k0; k < k1; ++k) {
-      const auto& v = c.tetrahedra[k];
-      const Key* g0 = keys.data() + start[static_cast<std::size_t>(v[0])];
-      const Key* g1 = keys.data() + start[static_cast<std::size_t>(v[1])];
-      __builtin_prefetch(g0);
+      const Key* g1 = keys.data() + start[static_cast<std::size_t>(c.tetrahedra[k][1])];
       __builtin_prefetch(g1);
       __builtin_prefetch(reinterpret_cast<const char*>(g1) + 64);
     }
     for (std::size_t k = k0; k < k1; ++k) {
       const auto& v = c.tetrahedra[k];
-      const int faces[4][3] = {{v[0], v[1], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[3]},
-                               {v[1], v[2], v[3]}};
-      for (int f = 0; f < 4; ++f) {
-        const int t = triangle_of(faces[f][0], faces[f][1], faces[f][2]);
-        if (t < 0)
+      if (v[0] != table_group)
+        fillTable(v[0]);
+      const int t[4] = {inTable(v[1], v[2]), inTable(v[1], v[3]), inTable(v[2], v[3]),
+                        triangle_of(v[1], v[2], v[3])};
+      for (std::size_t f = 0; f < 4; ++f) {
+        if (t[f] < 0)
           return false;
-        face_id[(k - k0) * 4 + static_cast<std::size_t>(f)] = t;
-        __builtin_prefetch(&coface[static_cast<std::size_t>(t)], 1);
+        face_id[(k - k0) * 4 + f] = t[f];
+        __builtin_prefetch(&coface[static_cast<std::size_t>(t[f])], 1);
       }
     }
     for (std::size_t k = k0; k < k1; ++k)
