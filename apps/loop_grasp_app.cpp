@@ -100,8 +100,13 @@ printHelp(std::ostream& out)
          "  --no-grasps             loops only\n"
          "  --loop-point-step S     a loop point every S metres of loop (default 0: every\n"
          "                          loop vertex)\n"
-         "  --approximate           approximate loops (landmark roots), for huge clouds\n"
+         "  --approximate           approximate loops (landmark roots; rarely faster than\n"
+         "                          the exact search, see README)\n"
          "  --roots K               landmark roots per component with --approximate (32)\n"
+         "  --work-limit W          bounded work: a component stops certifying once its\n"
+         "                          searches settled W vertices per vertex and keeps the\n"
+         "                          shortest loops found (a basis; \"exact\": false then);\n"
+         "                          0 = no limit (default)\n"
          "  --threads N             worker threads of the loop search, the slice volumes\n"
          "                          and (unless --slab-threads) the slabs of --block-points\n"
          "                          (0 = all cores, default; the results do not depend on N)\n"
@@ -195,7 +200,7 @@ int
 runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
 {
   const auto t_start = Clock::now();
-  ArgParser args({"-d", "--d-factor", "--min-loop-diameter", "--sample", "--seed", "--roots", "--threads",
+  ArgParser args({"-d", "--d-factor", "--min-loop-diameter", "--sample", "--seed", "--roots", "--threads", "--work-limit",
                   "--json", "--render", "--render-size", "--crop-box", "--voxel", "--sor",
                   "--hand", "--loop-point-step", "--render-hand", "--min-persistence", "--barcode",
                   "--max-memory", "--block-points", "--slab-threads"},
@@ -218,12 +223,15 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   const std::string input = args.positionals()[0];
 
   double d = 0, d_factor = kDefaultDFactor, min_diam = kDefaultMinLoopDiameter;
-  double sample = 0, seed = 1, roots = 32, threads = 0;
+  double sample = 0, seed = 1, roots = 32, threads = 0, work_limit = 0;
   if (!args.number("-d", d, error) || !args.number("--d-factor", d_factor, error) ||
       !args.number("--min-loop-diameter", min_diam, error) ||
       !args.number("--sample", sample, error) || !args.number("--seed", seed, error) ||
-      !args.number("--roots", roots, error) || !args.number("--threads", threads, error))
+      !args.number("--roots", roots, error) || !args.number("--threads", threads, error) ||
+      !args.number("--work-limit", work_limit, error))
     return usage_error(error);
+  if (!(std::isfinite(work_limit) && work_limit >= 0))
+    return usage_error("--work-limit must be finite and >= 0 (settled vertices per vertex; 0 = no limit)");
   if (args.has("-d") && !(std::isfinite(d) && d > 0))
     return usage_error("-d must be a finite length > 0 (metres), got " + args.value("-d"));
   if (!(std::isfinite(d_factor) && d_factor > 0))
@@ -463,6 +471,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
   extractor.setMinLoopDiameter(min_diam);
   extractor.setExact(!args.has("--approximate"));
   extractor.setApproximateRoots(static_cast<int>(roots));
+  extractor.setWorkLimit(work_limit);
   extractor.setNumberOfThreads(static_cast<unsigned>(threads));
   extractor.setFiltrationPersistence(persistence);
   extractor.setMinPersistence(min_persistence * spacing);
@@ -655,6 +664,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
                      {"mean_spacing", spacing},
                      {"min_loop_diameter", min_diam},
                      {"exact", extractor.isExact()},
+                     {"work_limit", work_limit},
                      {"threads", static_cast<unsigned>(threads)},
                      {"filters", filters},
                      {"units", "metres"}};

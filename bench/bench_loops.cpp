@@ -95,7 +95,7 @@ usage()
                "usage: pcl_loops_bench --shape torus|mug --points N --factor F\n"
                "                       [--mesh MUG.ply] [--seed S] [--threads N] [--no-sparse-probe]\n"
                "                       [--cocycle-passes N] [--no-class-caps] [--no-root-exclusion]\n"
-               "                       [--no-cut-certificates] [--cut-max-vertices N]\n"
+               "                       [--no-cut-certificates] [--cut-max-vertices N] [--work-limit W]\n"
                "                       [--block-points N [--slab-threads N]]\n"
                "                       [--plain | --approximate |\n"
                "                        --cgal-only | --barcode] [--hand NAME [--min-loop-diameter X]]\n"
@@ -120,6 +120,7 @@ main(int argc, char** argv)
   bool no_exclusion = false;
   bool no_cuts = false;
   std::size_t cut_max_vertices = ShortestBasisOptions{}.cut_certificate_max_vertices;
+  double work_limit = 0;
   int cocycle_passes = ShortestBasisOptions().cocycle_passes;
   std::size_t block_points = 0;
   int slab_threads = -1; // -1: as --threads
@@ -162,6 +163,8 @@ main(int argc, char** argv)
       no_exclusion = true;
     else if (a == "--no-cut-certificates")
       no_cuts = true;
+    else if (a == "--work-limit")
+      work_limit = std::atof(next());
     else if (a == "--cut-max-vertices")
       cut_max_vertices = std::strtoul(next(), nullptr, 10);
     else if (a == "--block-points")
@@ -338,6 +341,7 @@ main(int argc, char** argv)
   opt.root_exclusion = !no_exclusion;
   opt.cut_certificates = !no_cuts;
   opt.cut_certificate_max_vertices = cut_max_vertices;
+  opt.work_limit = work_limit;
   ShortestBasisResult res;
   const double cpu1 = cpuMs();
   computeShortestBasis(c, opt, res);
@@ -356,7 +360,7 @@ main(int argc, char** argv)
               "\"triangulation_ms\":%.2f,\"extraction_ms\":%.2f,\"delaunay_stage_ms\":%.2f,"
               "\"annotation_ms\":%.2f,\"search_ms\":%.2f,\"loop_stage_ms\":%.2f,"
               "\"loop_stage_cpu_ms\":%.2f,\"threads\":%d,\"cocycle_passes\":%d,\"roots\":%zu,\"capped_roots\":%zu,\"excluding_roots\":%zu,\"settled\":%zu,"
-              "\"cut_runs\":%zu,\"cut_settled\":%zu,\"cut_trees\":%zu,\"cut_certified\":%zu,\"cut_failures\":%zu,\"complex_bytes\":%zu,"
+              "\"cut_runs\":%zu,\"cut_settled\":%zu,\"cut_trees\":%zu,\"cut_certified\":%zu,\"cut_failures\":%zu,\"work_limit\":%g,\"work_limit_stops\":%zu,\"exact_result\":%s,\"complex_bytes\":%zu,"
               "\"rss_before_kb\":%ld,\"peak_rss_kb\":%ld,\"peak_above_input_bytes_per_point\":%.1f,"
               "\"delaunay_peak_above_input_bytes_per_point\":%.1f,\"block_points\":%zu,"
               "\"blocks\":%zu,\"largest_block\":%zu,\"block_points_total\":%zu,"
@@ -368,6 +372,7 @@ main(int argc, char** argv)
               ms(t0, t1), res.stats.annotation_ms, res.stats.search_ms, ms(t1, t2), loop_cpu,
               threads, cocycle_passes, res.stats.phase1_roots + res.stats.phase2_roots, res.stats.capped_roots, res.stats.excluding_roots, res.stats.settled_vertices,
               res.stats.cut_runs, res.stats.cut_settled, res.stats.cut_trees, res.stats.cut_certified, res.stats.cut_failures,
+              work_limit, res.stats.work_limit_stops, res.exact ? "true" : "false",
               c.memoryBytes(), rss0, peak,
               1024.0 * static_cast<double>(peak - rss0) / static_cast<double>(pts.size()),
               1024.0 * static_cast<double>(peak_delaunay - rss0) / static_cast<double>(pts.size()),

@@ -2449,6 +2449,7 @@ computeShortestBasis(const LoopComplex& c,
     if (g == 0)
       continue;
     ++out.stats.components_with_loops;
+    const std::size_t comp_settled0 = out.stats.settled_vertices; // (for options.work_limit)
     Component comp = makeComponent(c, ann, k == last_with_classes, comp_vertices[static_cast<std::size_t>(k)],
                                    class_begin[static_cast<std::size_t>(k)], g, global_to_local,
                                    edge_to_local, static_cast<std::size_t>(workers));
@@ -3602,6 +3603,7 @@ computeShortestBasis(const LoopComplex& c,
         std::size_t level_settled = 0, level_searched = 0; // (for the cut certificates)
         bool cut_tried_here = false;
         std::size_t cut_next = 0;
+        bool work_stopped = false;
         for (std::size_t b0 = 0, b1 = 0; b0 < roots.size(); b0 = b1) {
           // Cut certificates, once per level, when its searches so far (of
           // cut_certificate_trigger_roots roots at least) project the rest of its roots
@@ -3623,6 +3625,14 @@ computeShortestBasis(const LoopComplex& c,
               if (cut_next > 0)
                 break;
             }
+          }
+          // ShortestBasisOptions::work_limit: checked before each block of roots (a
+          // block may take the work past it).
+          if (options.work_limit > 0 &&
+              static_cast<double>(out.stats.settled_vertices - comp_settled0) >
+                  options.work_limit * static_cast<double>(nc)) {
+            work_stopped = true;
+            break;
           }
           b1 = std::min(roots.size(), b0 + root_block);
           block.clear();
@@ -3850,6 +3860,19 @@ computeShortestBasis(const LoopComplex& c,
               ex_contexts[static_cast<std::size_t>(level_context)].push_back(
                   {v, ex_rank[static_cast<std::size_t>(v)], ex_radius[static_cast<std::size_t>(v)]});
         ++out.stats.levels;
+        if (work_stopped && cut_next == 0) {
+          // ShortestBasisOptions::work_limit: the greedy basis of the candidates so far
+          // (the loops accepted before are certified, these are not).
+          basis = greedyBasis(pool, Wq, gq);
+          for (const auto& b : basis)
+            accepted.push_back(b.first);
+          out.exact = false;
+          ++out.stats.work_limit_stops;
+          if (debug)
+            std::fprintf(stderr, "  work limit: stopped at level %zu with %d classes uncertified, %.1f ms\n",
+                         out.stats.levels, gq, msSince(t1));
+          break;
+        }
         if (cut_next > 0) {
           // The level ended by cut certificates: their loops are accepted, not those up
           // to 2 rho (the level did not run through).

@@ -525,6 +525,7 @@ apps()
         {"--loop-point-step", "-0.01"}, {"--loop-point-step", "nan"}, {"--sample", "0"},
         {"--roots", "0"}, {"--threads", "-1"}, {"--threads", "2.5"}, {"--threads", "nan"},
         {"--block-points", "-1"}, {"--slab-threads", "-1"}, {"--slab-threads", "inf"},
+        {"--work-limit", "-1"}, {"--work-limit", "nan"}, {"--work-limit", "inf"},
         {"-d", "abc"}}},
       {"pcl_loop_sample",
        [](const std::vector<std::string>& a, const fs::path& dir) {

@@ -594,3 +594,33 @@ TEST_F(AppTest, BlockPointsGiveTheSameReport)
   EXPECT_EQ(ja["loops"], jb["loops"]);
   EXPECT_FALSE(ja["loops"].empty());
 }
+
+TEST_F(AppTest, WorkLimitSaysTheLoopsAreNotExact)
+{
+  // A work limit that every component passes with its first tree: the report keeps a
+  // basis (as many loops as rank H1) and says that it is not exact; without it, exact.
+  for (const auto& bad : {"-1", "nan", "inf", "x"}) {
+    const Result r = run({kSample, "-d", "0.012", "--work-limit", bad});
+    EXPECT_EQ(r.code, 1) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--work-limit"), std::string::npos) << r.err;
+  }
+  const Result a = run({kSample, "-d", "0.012", "--min-loop-diameter", "0", "--no-grasps", "--json", path("a.json")});
+  ASSERT_EQ(a.code, 0) << a.err;
+  const Result b = run({kSample, "-d", "0.012", "--min-loop-diameter", "0", "--no-grasps", "--work-limit", "0.5",
+                        "--json", path("b.json")});
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(readAll(path("a.json")));
+  const auto jb = nlohmann::json::parse(readAll(path("b.json")));
+  EXPECT_TRUE(ja["parameters"]["exact"].get<bool>());
+  EXPECT_EQ(ja["parameters"]["work_limit"].get<double>(), 0.0);
+  EXPECT_FALSE(jb["parameters"]["exact"].get<bool>());
+  EXPECT_EQ(jb["parameters"]["work_limit"].get<double>(), 0.5);
+  EXPECT_EQ(jb["rank_h1"], ja["rank_h1"]);
+  ASSERT_EQ(jb["loops"].size(), static_cast<std::size_t>(jb["rank_h1"].get<int>()));
+  double ta = 0, tb = 0;
+  for (const auto& l : ja["loops"])
+    ta += l["length"].get<double>();
+  for (const auto& l : jb["loops"])
+    tb += l["length"].get<double>();
+  EXPECT_GE(tb, ta * (1 - 1e-9));
+}

@@ -592,6 +592,8 @@ struct CaseInfo
   std::size_t cut_trees = 0;     // trees from the shorter walks their searches closed
   std::size_t cut_failures = 0;  // levels where they gave up (and the roots ran)
   std::size_t cut_level_ends = 0; // in the rerun: levels they ended mid-way
+  std::size_t work_stops = 0; // components stopped at the work limit
+  bool work_longer = false;   // and a strictly longer basis for it
 };
 
 /** Checks of the pairs that need no threshold sweep. */
@@ -959,6 +961,38 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     if (info && ta > ref.total_length * (1 + 1e-9) + 1e-12)
       info->approx_longer = true;
   }
+
+  // ---- work limit: a basis, never shorter than the exact one; the exact one itself
+  //      (and reported exact) when no component stopped.
+  {
+    ShortestBasisOptions ow;
+    ow.work_limit = rng ? std::array<double, 4>{0.25, 1.0, 2.5, 6.0}[uniformInt(*rng, 0, 3)] : 1.0;
+    ShortestBasisResult rw;
+    computeShortestBasis(k, ow, rw);
+    const std::string where = "work limit " + fmt(ow.work_limit) + ": ";
+    if (rw.exact != (rw.stats.work_limit_stops == 0))
+      errors.push_back(where + "exact " + std::to_string(rw.exact) + " with " +
+                       std::to_string(rw.stats.work_limit_stops) + " stopped components");
+    if (rw.rank != g || static_cast<int>(rw.loops.size()) != g)
+      errors.push_back(where + "rank " + std::to_string(rw.rank) + ", loops " +
+                       std::to_string(rw.loops.size()) + ", expected " + std::to_string(g));
+    double tw = 0.0;
+    for (std::size_t i = 0; i < rw.loops.size(); ++i) {
+      tw += rw.loops[i].length;
+      if (!isClosedCycle(k, rw.loops[i], &why))
+        errors.push_back(where + "loop " + std::to_string(i) + " not closed: " + why);
+    }
+    if (!(tw >= ref.total_length - 1e-9 * std::max(1.0, ref.total_length)))
+      errors.push_back(where + "total " + fmt(tw) + " < exact total " + fmt(ref.total_length));
+    if (rw.exact && !(std::fabs(tw - ref.total_length) <= 1e-9 * std::max(1.0, ref.total_length)))
+      errors.push_back(where + "reported exact, total " + fmt(tw) + " against " + fmt(ref.total_length));
+    if (!independentModBoundaries(k, rw.loops))
+      errors.push_back(where + "loops not independent modulo boundaries");
+    if (info) {
+      info->work_stops = rw.stats.work_limit_stops;
+      info->work_longer = tw > ref.total_length * (1 + 1e-9) + 1e-12;
+    }
+  }
   return errors;
 }
 
@@ -1300,6 +1334,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
   int capped_cases = 0, excluding_cases = 0, sparse_excluding_cases = 0;
   std::size_t cut_certified = 0;
   int cut_cases = 0, cut_tree_cases = 0, cut_failure_cases = 0, cut_level_end_cases = 0;
+  int work_stop_cases = 0, work_longer_cases = 0;
   std::map<int, int> dims;
   std::map<std::string, int> kinds;
   std::map<std::string, std::array<int, 4>> kind_g; // g = 0, 1, 2..5, > 5
@@ -1365,6 +1400,8 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     cut_tree_cases += info.cut_trees > 0;
     cut_failure_cases += info.cut_failures > 0;
     cut_level_end_cases += info.cut_level_ends > 0;
+    work_stop_cases += info.work_stops > 0;
+    work_longer_cases += info.work_longer;
     if (info.components_with_loops > 1)
       ++multi_component_loops;
     if (!errors.empty()) {
@@ -1396,6 +1433,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
          << "; cut certificates: " << cut_certified << " loops in " << cut_cases
          << " complexes (trees from shorter walks in " << cut_tree_cases << ", given up in "
          << cut_failure_cases << ", levels ended by them in " << cut_level_end_cases << " reruns)"
+         << "; work limit: stopped in " << work_stop_cases << " complexes (longer in " << work_longer_cases << ")"
          << "; dimensions:";
   for (const auto& [dim, c] : dims)
     report << " " << dim << ":" << c;
@@ -1425,6 +1463,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     EXPECT_GE(cut_tree_cases, 5);
     EXPECT_GE(cut_failure_cases, 5);
     EXPECT_GE(cut_level_end_cases, 5);
+    EXPECT_GE(work_stop_cases, 20); // the work limit's stop is reached, and checked above
   }
   EXPECT_EQ(failures, 0);
 }

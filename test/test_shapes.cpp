@@ -88,6 +88,49 @@ TEST(Shapes, TorusMeridianAndInnerLongitude)
   }
 }
 
+TEST(Shapes, WorkLimitKeepsABasisOfTheTorusAndSaysItIsNotExact)
+{
+  // The 4k torus at 8 x spacing: past a work limit of 4 settled vertices per vertex (its
+  // six first trees settle 6), it stops at its first level's first block with the
+  // shortest candidates of those trees: still the meridian and the inner longitude (a
+  // basis, each loop within 5 % of its circle), reported as not exact, for less work;
+  // without the limit the same cloud gives the exact basis, no longer than this one.
+  const double R = 1.0, r = 0.35;
+  auto cloud = toCloud(test::sampleTorus(R, r, 4000, 1));
+  DelaunayRefine<pcl::PointXYZ> refine;
+  refine.setInputCloud(cloud);
+  refine.setMaxEdgeLength(8 * spacingOf(*cloud));
+  auto complex = std::make_shared<LoopComplex>();
+  ASSERT_TRUE(refine.compute(*complex)) << refine.getLastError();
+  double total[2] = {0, 0};
+  std::size_t settled[2] = {0, 0};
+  for (int limited = 0; limited < 2; ++limited) {
+    ShortLoopExtractor<pcl::PointXYZ> ex;
+    ex.setInputCloud(cloud);
+    ex.setInputComplex(complex);
+    ex.setWorkLimit(limited ? 4.0 : 0.0);
+    EXPECT_EQ(ex.getWorkLimit(), limited ? 4.0 : 0.0);
+    std::vector<Loop> loops;
+    ASSERT_TRUE(ex.compute(loops)) << ex.getLastError();
+    EXPECT_EQ(ex.isExact(), !limited);
+    EXPECT_EQ(ex.getStats().work_limit_stops, limited ? 1u : 0u);
+    ASSERT_EQ(ex.getRank(), 2);
+    ASSERT_EQ(loops.size(), 2u);
+    EXPECT_NEAR(loops[0].length, 2 * M_PI * r, 0.05 * 2 * M_PI * r);
+    EXPECT_NEAR(loops[1].length, 2 * M_PI * (R - r), 0.05 * 2 * M_PI * (R - r));
+    total[limited] = loops[0].length + loops[1].length;
+    settled[limited] = ex.getStats().settled_vertices;
+  }
+  EXPECT_GE(total[1], total[0] * (1 - 1e-12));
+  EXPECT_LT(settled[1], settled[0]);
+  // Bad values are taken as no limit.
+  ShortLoopExtractor<pcl::PointXYZ> ex;
+  ex.setWorkLimit(-1);
+  EXPECT_EQ(ex.getWorkLimit(), 0.0);
+  ex.setWorkLimit(std::nan(""));
+  EXPECT_EQ(ex.getWorkLimit(), 0.0);
+}
+
 TEST(Shapes, GenusTwoAndThreeSurfaces)
 {
   for (int genus : {2, 3}) {

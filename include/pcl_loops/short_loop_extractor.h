@@ -114,10 +114,26 @@ public:
   {
     options_.exact = exact;
   }
+  /** \brief Exact mode, and (after compute()) no component stopped at the work limit:
+   *  the loops are then provably a shortest basis. */
   inline bool
   isExact() const
   {
-    return options_.exact;
+    return options_.exact && result_.exact;
+  }
+  /** \brief Bounded work (ShortestBasisOptions::work_limit): a component whose root
+   *  searches settle more than \a w vertices per vertex stops certifying and keeps the
+   *  shortest candidates found (a basis, isExact() false). 0 (default): no limit;
+   *  negative or NaN is taken as 0. */
+  inline void
+  setWorkLimit(double w)
+  {
+    options_.work_limit = w > 0 ? w : 0.0;
+  }
+  inline double
+  getWorkLimit() const
+  {
+    return options_.work_limit;
   }
   /** \brief Worker threads of the exact search (PCL's setNumberOfThreads convention:
    *  0 = one per hardware thread, the default; 1 = the calling thread only). The loops

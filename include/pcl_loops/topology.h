@@ -162,6 +162,15 @@ struct ShortestBasisOptions
   /** \brief ... after this many of its roots (the first blocks, spread over the cover,
    *  are not all typical). */
   std::size_t cut_certificate_trigger_roots = 16;
+  /** \brief Bounded work (0, the default: none). With w > 0, a component whose
+   *  certification levels' root searches have settled more than w vertices per vertex
+   *  of the component (counting its first trees) stops certifying at the next block of
+   *  roots and takes the greedy basis of the candidates found so far: a basis of H1
+   *  still (every loop a closed cycle of the complex, the classes independent), at least
+   *  as long as a shortest one, its loops up to the last completed level's bound those
+   *  of a shortest basis. The result then reports exact = false
+   *  (ShortestBasisStats::work_limit_stops counts such components). Exact mode only. */
+  double work_limit = 0.0;
 };
 
 /** \brief Work counters of a computeShortestBasis() run (for benchmarks). */
@@ -201,6 +210,8 @@ struct ShortestBasisStats
   std::size_t cut_failures = 0;
   /** \brief Levels that certificates ended before all their roots ran. */
   std::size_t cut_level_ends = 0;
+  /** \brief Components that stopped certifying at ShortestBasisOptions::work_limit. */
+  std::size_t work_limit_stops = 0;
   std::size_t settled_vertices = 0;
   std::size_t candidates = 0;
   double annotation_ms = 0.0;
@@ -217,7 +228,8 @@ struct ShortestBasisResult
   /** \brief The H1 barcode of the edge-length filtration up to d. */
   std::vector<PersistencePair> pairs;
   int num_components = 0;
-  /** \brief true when computed in exact mode. */
+  /** \brief true when computed in exact mode and no component stopped at the work
+   *  limit: then provably a shortest basis. */
   bool exact = true;
   ShortestBasisStats stats;
 };
