@@ -935,6 +935,26 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
                        ": loops not independent");
   }
 
+  // A basis that need not be the shortest (approximate mode, work limit): the rank's
+  // number of closed, independent loops, never shorter than the reference in total.
+  // Returns the total.
+  auto checkSomeBasis = [&](const std::string& where, const ShortestBasisResult& r) {
+    if (r.rank != g || static_cast<int>(r.loops.size()) != g)
+      errors.push_back(where + "rank " + std::to_string(r.rank) + ", loops " +
+                       std::to_string(r.loops.size()) + ", expected " + std::to_string(g));
+    double total = 0.0;
+    for (std::size_t i = 0; i < r.loops.size(); ++i) {
+      total += r.loops[i].length;
+      if (!isClosedCycle(k, r.loops[i], &why))
+        errors.push_back(where + "loop " + std::to_string(i) + " not closed: " + why);
+    }
+    if (!(total >= ref.total_length - 1e-9 * std::max(1.0, ref.total_length)))
+      errors.push_back(where + "total " + fmt(total) + " < exact total " + fmt(ref.total_length));
+    if (!independentModBoundaries(k, r.loops))
+      errors.push_back(where + "loops not independent modulo boundaries");
+    return total;
+  };
+
   // ---- approximate mode: a basis, never shorter than the exact one.
   {
     ShortestBasisOptions oa;
@@ -945,19 +965,7 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     const std::string where = "approximate (roots " + std::to_string(oa.approximate_roots) + "): ";
     if (ra.exact)
       errors.push_back(where + "reports exact == true");
-    if (ra.rank != g || static_cast<int>(ra.loops.size()) != g)
-      errors.push_back(where + "rank " + std::to_string(ra.rank) + ", loops " +
-                       std::to_string(ra.loops.size()) + ", expected " + std::to_string(g));
-    double ta = 0.0;
-    for (std::size_t i = 0; i < ra.loops.size(); ++i) {
-      ta += ra.loops[i].length;
-      if (!isClosedCycle(k, ra.loops[i], &why))
-        errors.push_back(where + "loop " + std::to_string(i) + " not closed: " + why);
-    }
-    if (!(ta >= ref.total_length - 1e-9 * std::max(1.0, ref.total_length)))
-      errors.push_back(where + "total " + fmt(ta) + " < exact total " + fmt(ref.total_length));
-    if (!independentModBoundaries(k, ra.loops))
-      errors.push_back(where + "loops not independent modulo boundaries");
+    const double ta = checkSomeBasis(where, ra);
     if (info && ta > ref.total_length * (1 + 1e-9) + 1e-12)
       info->approx_longer = true;
   }
@@ -973,21 +981,9 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     if (rw.exact != (rw.stats.work_limit_stops == 0))
       errors.push_back(where + "exact " + std::to_string(rw.exact) + " with " +
                        std::to_string(rw.stats.work_limit_stops) + " stopped components");
-    if (rw.rank != g || static_cast<int>(rw.loops.size()) != g)
-      errors.push_back(where + "rank " + std::to_string(rw.rank) + ", loops " +
-                       std::to_string(rw.loops.size()) + ", expected " + std::to_string(g));
-    double tw = 0.0;
-    for (std::size_t i = 0; i < rw.loops.size(); ++i) {
-      tw += rw.loops[i].length;
-      if (!isClosedCycle(k, rw.loops[i], &why))
-        errors.push_back(where + "loop " + std::to_string(i) + " not closed: " + why);
-    }
-    if (!(tw >= ref.total_length - 1e-9 * std::max(1.0, ref.total_length)))
-      errors.push_back(where + "total " + fmt(tw) + " < exact total " + fmt(ref.total_length));
+    const double tw = checkSomeBasis(where, rw);
     if (rw.exact && !(std::fabs(tw - ref.total_length) <= 1e-9 * std::max(1.0, ref.total_length)))
       errors.push_back(where + "reported exact, total " + fmt(tw) + " against " + fmt(ref.total_length));
-    if (!independentModBoundaries(k, rw.loops))
-      errors.push_back(where + "loops not independent modulo boundaries");
     if (info) {
       info->work_stops = rw.stats.work_limit_stops;
       info->work_longer = tw > ref.total_length * (1 + 1e-9) + 1e-12;
