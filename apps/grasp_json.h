@@ -16,7 +16,7 @@ namespace pcl_loops {
 namespace app {
 
 /** \brief One loop: id, length and diameter (metres), centre M_l (cloud frame), persistence,
- *  component, point indices (into the cloud the loop was computed on, cycle order). */
+ *  component, certified (provably of a shortest basis), point indices (into the cloud the loop was computed on, cycle order). */
 inline nlohmann::json
 loopToJson(const Loop& l, std::size_t id)
 {
@@ -25,6 +25,7 @@ loopToJson(const Loop& l, std::size_t id)
                       {"diameter", l.diameter},
                       {"center", {l.center.x(), l.center.y(), l.center.z()}},
                       {"component", l.component},
+                      {"certified", l.certified},
                       {"point_indices", l.point_indices}};
   // Persistence of the loop's class in the whole Delaunay filtration, when computed.
   if (!std::isnan(l.birth)) {

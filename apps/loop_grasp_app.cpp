@@ -105,7 +105,8 @@ printHelp(std::ostream& out)
          "  --roots K               landmark roots per component with --approximate (32)\n"
          "  --work-limit W          bounded work: a component stops certifying once its\n"
          "                          searches settled W vertices per vertex and keeps the\n"
-         "                          shortest loops found (a basis; \"exact\": false then);\n"
+         "                          shortest loops found (a basis; \"exact\": false then,\n"
+         "                          and \"certified\": false on the loops it did not prove);\n"
          "                          0 = no limit (default)\n"
          "  --threads N             worker threads of the loop search, the slice volumes\n"
          "                          and (unless --slab-threads) the slabs of --block-points\n"
@@ -232,6 +233,9 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
     return usage_error(error);
   if (!(std::isfinite(work_limit) && work_limit >= 0))
     return usage_error("--work-limit must be finite and >= 0 (settled vertices per vertex; 0 = no limit)");
+  if (work_limit > 0 && args.has("--approximate"))
+    return usage_error("--work-limit bounds the exact search and has no effect with --approximate "
+                       "(whose work --roots sets)");
   if (args.has("-d") && !(std::isfinite(d) && d > 0))
     return usage_error("-d must be a finite length > 0 (metres), got " + args.value("-d"));
   if (!(std::isfinite(d_factor) && d_factor > 0))
@@ -837,6 +841,7 @@ runLoopGrasp(int argc, char** argv, std::ostream& out, std::ostream& err)
           << (persistence ? ", class dies at " + fmt(loops[i].death) + " m (born " +
                                 fmt(loops[i].birth) + " m)"
                           : std::string())
+          << (loops[i].certified ? std::string() : ", not certified shortest")
           << "\n";
     if (persistence && extractor.getNumShortLived() > 0)
       out << "  " << extractor.getNumShortLived() << " loop(s) dropped: their class lives less "

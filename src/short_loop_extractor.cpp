@@ -15,6 +15,7 @@ pcl_loops::loopGeometry(const LoopComplex& complex, const ShortLoop& in, Loop& o
   out.edges = in.edges;
   out.length = in.length;
   out.component = in.component;
+  out.certified = in.certified;
   out.point_indices.clear();
   out.center.setZero();
   for (int v : in.vertices) {

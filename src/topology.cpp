@@ -2474,6 +2474,10 @@ computeShortestBasis(const LoopComplex& c,
     // Workers only pay off on large components; the result does not depend on them.
     const bool parallel = workers > 1 && static_cast<std::size_t>(nc) >= options.parallel_min_vertices;
     std::vector<std::pair<Candidate, std::vector<Word>>> basis;
+    // The basis's first n_certified loops (pre_accepted first) are provably the first
+    // loops of a shortest basis (ShortLoop::certified); all of them unless the
+    // approximate mode or the work limit chose the rest.
+    std::size_t n_certified = std::numeric_limits<std::size_t>::max();
 
     // Wide classes (many loops in one component, typically sampling gaps): a first
     // level from every root with radius rho0 and sparse class lists certifies the basis
@@ -2719,6 +2723,7 @@ computeShortestBasis(const LoopComplex& c,
     }
     else if (!options.exact) {
       // Approximate: full trees from landmark roots (farthest-point order).
+      n_certified = pre_accepted.size();
       std::vector<double> best(static_cast<std::size_t>(nc), kInf);
       int root = 0;
       const int count = std::max(1, options.approximate_roots);
@@ -3864,6 +3869,7 @@ computeShortestBasis(const LoopComplex& c,
           // ShortestBasisOptions::work_limit: the greedy basis of the candidates so far
           // (the loops accepted before are certified, these are not).
           basis = greedyBasis(pool, Wq, gq);
+          n_certified = pre_accepted.size() + accepted.size();
           for (const auto& b : basis)
             accepted.push_back(b.first);
           out.exact = false;
@@ -4014,6 +4020,7 @@ computeShortestBasis(const LoopComplex& c,
         for (std::size_t i = gr.begin; i < gr.end; ++i) {
           traced[i] = traceCandidate(c, comp, tt, basis[by_root[i]].first);
           traced[i].component = k;
+          traced[i].certified = by_root[i] < n_certified;
         }
       });
     }

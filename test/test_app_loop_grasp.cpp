@@ -618,9 +618,22 @@ TEST_F(AppTest, WorkLimitSaysTheLoopsAreNotExact)
   EXPECT_EQ(jb["rank_h1"], ja["rank_h1"]);
   ASSERT_EQ(jb["loops"].size(), static_cast<std::size_t>(jb["rank_h1"].get<int>()));
   double ta = 0, tb = 0;
-  for (const auto& l : ja["loops"])
+  for (const auto& l : ja["loops"]) {
     ta += l["length"].get<double>();
-  for (const auto& l : jb["loops"])
+    EXPECT_TRUE(l["certified"].get<bool>());
+  }
+  std::size_t uncertified = 0;
+  for (const auto& l : jb["loops"]) {
     tb += l["length"].get<double>();
+    uncertified += !l["certified"].get<bool>();
+  }
   EXPECT_GE(tb, ta * (1 - 1e-9));
+  EXPECT_GE(uncertified, 1u); // the loops it did not prove say so
+  EXPECT_NE(b.out.find("not certified shortest"), std::string::npos) << b.out;
+  // It bounds the exact search only: with --approximate it is refused.
+  const Result c = run({kSample, "-d", "0.012", "--approximate", "--work-limit", "2", "--json", path("c.json")});
+  EXPECT_EQ(c.code, 1) << c.err;
+  EXPECT_NE(c.err.find("--work-limit"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("--approximate"), std::string::npos) << c.err;
+  EXPECT_FALSE(std::filesystem::exists(path("c.json")));
 }

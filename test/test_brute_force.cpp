@@ -594,6 +594,7 @@ struct CaseInfo
   std::size_t cut_level_ends = 0; // in the rerun: levels they ended mid-way
   std::size_t work_stops = 0; // components stopped at the work limit
   bool work_longer = false;   // and a strictly longer basis for it
+  bool work_mixed = false;    // and both certified and uncertified loops
 };
 
 /** Checks of the pairs that need no threshold sweep. */
@@ -714,6 +715,8 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
       errors.push_back("loop " + std::to_string(i) + " not a closed cycle: " + why);
       continue;
     }
+    if (!l.certified)
+      errors.push_back("loop " + std::to_string(i) + " of the exact mode not certified");
     // A loop of a shortest basis is a simple cycle (edge lengths are > 0).
     std::set<int> vs(l.vertices.begin(), l.vertices.end());
     if (vs.size() != l.vertices.size())
@@ -952,6 +955,38 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
       errors.push_back(where + "total " + fmt(total) + " < exact total " + fmt(ref.total_length));
     if (!independentModBoundaries(k, r.loops))
       errors.push_back(where + "loops not independent modulo boundaries");
+    // In length order, no loop is shorter than the reference's loop of the same place
+    // (every basis of a matroid against a minimum one).
+    std::vector<double> sorted;
+    for (const auto& l : r.loops)
+      sorted.push_back(l.length);
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < sorted.size() && i < ref.weights.size(); ++i)
+      if (sorted[i] < ref.weights[i] - 1e-9 * std::max(1.0, ref.weights[i])) {
+        errors.push_back(where + "its loop " + std::to_string(i) + " in length order is shorter than the reference's: " +
+                         fmtList(sorted) + " against " + fmtList(ref.weights));
+        break;
+      }
+    // The loops it says are certified: in each component, as long as the shortest loops
+    // of the reference's basis there.
+    for (int cc = 0; cc < C; ++cc) {
+      std::vector<double> cert, refc;
+      for (const auto& l : r.loops)
+        if (l.certified && !l.vertices.empty() && comp[static_cast<std::size_t>(l.vertices[0])] == cc)
+          cert.push_back(l.length);
+      for (std::size_t i = 0; i < ref.cycles.size(); ++i) {
+        const std::vector<int> es = bitsToEdges(ref.cycles[i], m);
+        if (!es.empty() && comp[static_cast<std::size_t>(k.edges[static_cast<std::size_t>(es[0])].u)] == cc)
+          refc.push_back(ref.weights[i]);
+      }
+      std::sort(cert.begin(), cert.end());
+      bool same = cert.size() <= refc.size();
+      for (std::size_t i = 0; same && i < cert.size(); ++i)
+        same = closeRel(cert[i], refc[i], 1e-9, 1e-12);
+      if (!same)
+        errors.push_back(where + "component " + std::to_string(cc) + ": certified loops " + fmtList(cert) +
+                         " are not the shortest of the reference's " + fmtList(refc));
+    }
     return total;
   };
 
@@ -987,6 +1022,13 @@ compareWithReference(const LoopComplex& k, std::mt19937* rng = nullptr, CaseInfo
     if (info) {
       info->work_stops = rw.stats.work_limit_stops;
       info->work_longer = tw > ref.total_length * (1 + 1e-9) + 1e-12;
+      std::size_t nc = 0;
+      for (const auto& l : rw.loops)
+        nc += l.certified;
+      info->work_mixed = nc > 0 && nc < rw.loops.size();
+      if (rw.exact != (nc == rw.loops.size()))
+        errors.push_back(where + "exact " + std::to_string(rw.exact) + " with " + std::to_string(nc) + " of " +
+                         std::to_string(rw.loops.size()) + " loops certified");
     }
   }
   return errors;
@@ -1330,7 +1372,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
   int capped_cases = 0, excluding_cases = 0, sparse_excluding_cases = 0;
   std::size_t cut_certified = 0;
   int cut_cases = 0, cut_tree_cases = 0, cut_failure_cases = 0, cut_level_end_cases = 0;
-  int work_stop_cases = 0, work_longer_cases = 0;
+  int work_stop_cases = 0, work_longer_cases = 0, work_mixed_cases = 0;
   std::map<int, int> dims;
   std::map<std::string, int> kinds;
   std::map<std::string, std::array<int, 4>> kind_g; // g = 0, 1, 2..5, > 5
@@ -1398,6 +1440,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     cut_level_end_cases += info.cut_level_ends > 0;
     work_stop_cases += info.work_stops > 0;
     work_longer_cases += info.work_longer;
+    work_mixed_cases += info.work_mixed;
     if (info.components_with_loops > 1)
       ++multi_component_loops;
     if (!errors.empty()) {
@@ -1429,7 +1472,8 @@ TEST(BruteForce, RandomComplexesAgainstReference)
          << "; cut certificates: " << cut_certified << " loops in " << cut_cases
          << " complexes (trees from shorter walks in " << cut_tree_cases << ", given up in "
          << cut_failure_cases << ", levels ended by them in " << cut_level_end_cases << " reruns)"
-         << "; work limit: stopped in " << work_stop_cases << " complexes (longer in " << work_longer_cases << ")"
+         << "; work limit: stopped in " << work_stop_cases << " complexes (longer in " << work_longer_cases
+         << ", some loops certified in " << work_mixed_cases << ")"
          << "; dimensions:";
   for (const auto& [dim, c] : dims)
     report << " " << dim << ":" << c;
@@ -1460,6 +1504,7 @@ TEST(BruteForce, RandomComplexesAgainstReference)
     EXPECT_GE(cut_failure_cases, 5);
     EXPECT_GE(cut_level_end_cases, 5);
     EXPECT_GE(work_stop_cases, 20); // the work limit's stop is reached, and checked above
+    EXPECT_GE(work_mixed_cases, 5); // with certified loops before it
   }
   EXPECT_EQ(failures, 0);
 }

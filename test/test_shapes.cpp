@@ -118,6 +118,9 @@ TEST(Shapes, WorkLimitKeepsABasisOfTheTorusAndSaysItIsNotExact)
     ASSERT_EQ(loops.size(), 2u);
     EXPECT_NEAR(loops[0].length, 2 * M_PI * r, 0.05 * 2 * M_PI * r);
     EXPECT_NEAR(loops[1].length, 2 * M_PI * (R - r), 0.05 * 2 * M_PI * (R - r));
+    // (It stops before the first level certified anything: neither loop is certified.)
+    for (const Loop& l : loops)
+      EXPECT_EQ(l.certified, !limited);
     total[limited] = loops[0].length + loops[1].length;
     settled[limited] = ex.getStats().settled_vertices;
   }

@@ -47,6 +47,9 @@ struct Loop
    *  never). */
   double birth = std::numeric_limits<double>::quiet_NaN();
   double death = std::numeric_limits<double>::quiet_NaN();
+  /** \brief true: provably a loop of a shortest basis (ShortLoop::certified); false for
+   *  the loops that the approximate mode or a work-limit stop chose without proof. */
+  bool certified = true;
 
   /** \brief The loop's points as pcl::PointIndices (cycle order). */
   pcl::PointIndices

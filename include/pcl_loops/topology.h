@@ -72,6 +72,13 @@ struct ShortLoop
   int component = -1;
   /** \brief Root of the shortest-path tree the loop was found from. */
   int root = -1;
+  /** \brief true: provably a loop of a shortest basis (with the other certified loops
+   *  of its component, the shortest ones of such a basis). false only where the result
+   *  is not exact: loops the approximate mode or a component stopped at the work limit
+   *  chose without certifying them (ShortestBasisOptions::work_limit). With the
+   *  others they are still a basis (whose i-th shortest loop is never shorter than a
+   *  shortest basis's i-th). */
+  bool certified = true;
 };
 
 /** \brief Options of computeShortestBasis(). */
