@@ -16,6 +16,8 @@
 #include <limits>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
 #include <sstream>
 #include <utility>
@@ -291,47 +293,97 @@ buildComplex(const double* xyz,
     pts.shrink_to_fit();
     out.dimension = dt.dimension();
 
+    const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
+    auto mark = [&](const char* what) {
+      if (debug)
+        std::fprintf(stderr, "  extraction: %s at %.1f ms\n", what, ms(t2, Clock::now()));
+    };
     if (dt.dimension() == 3) {
-      // Edges from the finite cells (every finite edge lies in one), bucketed by the
-      // smaller end and deduplicated per vertex: much faster than CGAL's edge iterator,
-      // which circulates around every edge. Tetrahedra are counted on the way.
+      // Three passes over all cells (finite and infinite, in the container's order).
+      // The first measures each finite cell's six edges once and keeps a byte per cell:
+      // bits 0-5 its edges shorter than d (pair bit of (x, y) below), bit 6 on an
+      // infinite cell whose finite facet is a K_d triangle that it lists. It counts the
+      // edge ends per smaller vertex, the K_d triangles and the tetrahedra, so that every
+      // array is allocated once at its exact size while the triangulation holds its
+      // memory. The second lists the edge ends, the third (once the edges are built and
+      // the ends gone) the triangles and tetrahedra, both from the bytes alone, skipping
+      // the cells without (before: five passes over the finite cells, each measuring
+      // edges again: 1.4-1.6 x the time). Each facet is listed by the one of its two
+      // cells with the smaller address, an infinite one for a hull facet when it is that.
+      // Every finite edge lies in a finite cell; a facet is a K_d triangle when its three
+      // edges are shorter than d (every facet edge is a Delaunay edge, and K_d holds
+      // exactly those, measured by the same distance); a tetrahedron when its six are.
+      static constexpr int kPairX[6] = {0, 0, 0, 1, 1, 2};
+      static constexpr int kPairY[6] = {1, 2, 3, 2, 3, 3};
+      // Facet j (opposite vertex j): the pairs without j.
+      static constexpr std::uint8_t kFacetPairs[4] = {0x38, 0x26, 0x15, 0x0B};
+      std::vector<std::uint8_t> cell_bits;
+      cell_bits.reserve(dt.tds().number_of_cells());
       std::vector<int> count(n + 1, 0);
-      auto for_short_pairs = [&](auto&& f) {
-        for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
-          int t[4];
-          for (int j = 0; j < 4; ++j)
-            t[j] = it->vertex(j)->info();
-          int kept = 0;
-          for (int x = 0; x < 4; ++x)
-            for (int y = x + 1; y < 4; ++y) {
-              const int a = std::min(t[x], t[y]), b = std::max(t[x], t[y]);
-              if (distance(out.positions[static_cast<std::size_t>(a)],
-                           out.positions[static_cast<std::size_t>(b)]) < d) {
-                f(a, b);
-                ++kept;
-              }
-            }
-          if (kept == 6)
-            f(-1, -1);
+      std::size_t tets = 0, kd_triangles = 0;
+      const auto inf_v = dt.infinite_vertex();
+      for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+        int t[4];
+        int inf = -1;
+        for (int j = 0; j < 4; ++j) {
+          const auto vh = c->vertex(j);
+          if (vh == inf_v)
+            inf = j;
+          else
+            t[j] = vh->info();
         }
-      };
-      std::size_t tets = 0;
-      for_short_pairs([&](int a, int) {
-        if (a < 0)
-          ++tets;
-        else
-          ++count[static_cast<std::size_t>(a) + 1];
-      });
+        std::uint8_t bits = 0;
+        if (inf < 0) {
+          for (int p = 0; p < 6; ++p) {
+            const int a = t[kPairX[p]], b = t[kPairY[p]];
+            if (distance(out.positions[static_cast<std::size_t>(std::min(a, b))],
+                         out.positions[static_cast<std::size_t>(std::max(a, b))]) < d) {
+              bits |= static_cast<std::uint8_t>(1u << p);
+              ++count[static_cast<std::size_t>(std::min(a, b)) + 1];
+            }
+          }
+          tets += bits == 0x3F;
+          for (int j = 0; j < 4; ++j)
+            kd_triangles += (bits & kFacetPairs[j]) == kFacetPairs[j] && &*c < &*c->neighbor(j);
+        }
+        else if (&*c < &*c->neighbor(inf)) {
+          bool all = true;
+          for (int p = 0; p < 6 && all; ++p) {
+            if ((kFacetPairs[inf] >> p & 1) == 0)
+              continue;
+            const int a = t[kPairX[p]], b = t[kPairY[p]];
+            all = distance(out.positions[static_cast<std::size_t>(std::min(a, b))],
+                           out.positions[static_cast<std::size_t>(std::max(a, b))]) < d;
+          }
+          if (all) {
+            bits = 0x40;
+            ++kd_triangles;
+          }
+        }
+        cell_bits.push_back(bits);
+      }
+      mark("cells measured");
       for (std::size_t v = 0; v < n; ++v)
         count[v + 1] += count[v];
       std::vector<int> nb(static_cast<std::size_t>(count[n]));
       std::vector<int> fill(count.begin(), count.end() - 1);
-      for_short_pairs([&](int a, int b) {
-        if (a >= 0)
-          nb[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = b;
-      });
+      std::size_t k = 0;
+      for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c, ++k) {
+        const std::uint8_t bits = cell_bits[k];
+        if (bits == 0 || bits == 0x40)
+          continue;
+        int t[4];
+        for (int j = 0; j < 4; ++j)
+          t[j] = c->vertex(j)->info();
+        for (int p = 0; p < 6; ++p)
+          if (bits >> p & 1) {
+            const int a = t[kPairX[p]], b = t[kPairY[p]];
+            nb[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] = std::max(a, b);
+          }
+      }
       fill.clear();
       fill.shrink_to_fit();
+      mark("edge ends listed");
       // Deduplicated per vertex in place (the unique ends moved to the front of nb), so
       // that the edge array is allocated once at its exact size: no growth or shrinking
       // copies while the triangulation still holds its memory.
@@ -340,10 +392,10 @@ buildComplex(const double* xyz,
         auto b0 = nb.begin() + count[v], b1 = nb.begin() + count[v + 1];
         std::sort(b0, b1);
         const auto last = std::unique(b0, b1);
-        const std::size_t k = static_cast<std::size_t>(last - b0);
+        const std::size_t kk = static_cast<std::size_t>(last - b0);
         std::copy(b0, last, nb.begin() + static_cast<std::ptrdiff_t>(unique_pairs));
         count[v] = static_cast<int>(unique_pairs); // start of v's unique ends
-        unique_pairs += k;
+        unique_pairs += kk;
       }
       count[n] = static_cast<int>(unique_pairs);
       out.edges.reserve(unique_pairs);
@@ -353,9 +405,50 @@ buildComplex(const double* xyz,
           out.edges.push_back({static_cast<int>(v), w,
                                distance(out.positions[v], out.positions[static_cast<std::size_t>(w)])});
         }
-      nb.clear();
-      nb.shrink_to_fit();
+      std::vector<int>().swap(nb);
+      std::vector<int>().swap(count);
+      mark("edges built");
+      // Triangles (as vertex triples) and tetrahedra once the edge ends are gone, so
+      // that the peak holds the edges with them, not the ends too.
+      out.triangles.reserve(kd_triangles);
+      if (keep_tetrahedra)
+        out.tetrahedra.reserve(tets);
+      k = 0;
+      for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c, ++k) {
+        const std::uint8_t bits = cell_bits[k];
+        if (bits == 0x40) {
+          int vtx[3], q = 0;
+          for (int j = 0; j < 4; ++j)
+            if (c->vertex(j) != inf_v)
+              vtx[q++] = c->vertex(j)->info();
+          out.triangles.push_back({vtx[0], vtx[1], vtx[2]});
+          continue;
+        }
+        bool any = false;
+        for (int j = 0; j < 4 && !any; ++j)
+          any = (bits & kFacetPairs[j]) == kFacetPairs[j];
+        if (!any)
+          continue;
+        int t[4];
+        for (int j = 0; j < 4; ++j)
+          t[j] = c->vertex(j)->info();
+        for (int j = 0; j < 4; ++j)
+          if ((bits & kFacetPairs[j]) == kFacetPairs[j] && &*c < &*c->neighbor(j)) {
+            int vtx[3], q = 0;
+            for (int i = 0; i < 4; ++i)
+              if (i != j)
+                vtx[q++] = t[i];
+            out.triangles.push_back({vtx[0], vtx[1], vtx[2]});
+          }
+        if (bits == 0x3F && keep_tetrahedra) {
+          std::array<int, 4> s4 = {t[0], t[1], t[2], t[3]};
+          std::sort(s4.begin(), s4.end());
+          out.tetrahedra.push_back(s4);
+        }
+      }
+      std::vector<std::uint8_t>().swap(cell_bits);
       out.num_tetrahedra = tets;
+      mark("triangles and tetrahedra listed");
     }
     else if (dt.dimension() >= 1) {
       for (auto it = dt.finite_edges_begin(); it != dt.finite_edges_end(); ++it) {
@@ -371,7 +464,7 @@ buildComplex(const double* xyz,
     }
     out.edges.shrink_to_fit();
 
-    if (dt.dimension() >= 2) {
+    if (dt.dimension() == 2) {
       // A facet is a K_d triangle when its three edges are shorter than d (every facet
       // edge is a Delaunay edge, and K_d holds exactly those shorter than d, measured by
       // the same distance). Counted first, so that the triangle array is allocated once
@@ -405,26 +498,15 @@ buildComplex(const double* xyz,
           out.triangles.push_back({vtx[0], vtx[1], vtx[2]});
       }
     }
-    if (dt.dimension() == 3 && keep_tetrahedra) {
-      out.tetrahedra.reserve(out.num_tetrahedra);
-      for (auto it = dt.finite_cells_begin(); it != dt.finite_cells_end(); ++it) {
-        std::array<int, 4> t;
-        for (int j = 0; j < 4; ++j)
-          t[static_cast<std::size_t>(j)] = it->vertex(j)->info();
-        bool all = true;
-        for (int a = 0; a < 4 && all; ++a)
-          for (int b = a + 1; b < 4 && all; ++b)
-            all = distance(out.positions[static_cast<std::size_t>(t[a])],
-                           out.positions[static_cast<std::size_t>(t[b])]) < d;
-        if (!all)
-          continue;
-        std::sort(t.begin(), t.end());
-        out.tetrahedra.push_back(t);
-      }
-    }
   } // the triangulation's memory is released here
-
+  const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
+  auto mark = [&](const char* what) {
+    if (debug)
+      std::fprintf(stderr, "  extraction: %s at %.1f ms\n", what, ms(t2, Clock::now()));
+  };
+  mark("triangulation freed");
   finalizeEdges(out);
+  mark("edges sorted, adjacency");
   // Triangles: vertex triples -> edge ids, in place.
   std::size_t kept_triangles = 0;
   for (std::size_t i = 0; i < out.triangles.size(); ++i) {
@@ -437,8 +519,11 @@ buildComplex(const double* xyz,
     out.triangles[kept_triangles++] = {e0, e1, e2};
   }
   out.triangles.resize(kept_triangles);
+  mark("triangle edges found");
   sortTriangles(out);
+  mark("triangles sorted");
   std::sort(out.tetrahedra.begin(), out.tetrahedra.end());
+  mark("tetrahedra sorted");
   if (stats)
     stats->extraction_ms = ms(t2, Clock::now());
   return true;
