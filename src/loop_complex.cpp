@@ -73,19 +73,118 @@ finalizeEdges(LoopComplex& c)
   }
 }
 
+/** The final edge, adjacency and triangle arrays of a complex built from a triangulation:
+ *  its edges (any order, lengths set) and its triangles as vertex triples. The same
+ *  arrays as finalizeEdges() and an edge lookup per triangle side, without their random
+ *  reads: the triangles' sides are looked up in the edges sorted by (u, v), where a
+ *  vertex's edges to larger ends are contiguous, and the ids then renumbered by length;
+ *  the adjacency is filled in the (u, v) order, in which every vertex receives its
+ *  neighbours in increasing order (the smaller ones as the v of earlier edges first),
+ *  so needs no sorting. (At 300k points on the bench's torus at 8 x spacing: 1.3 s for
+ *  finalizeEdges() and the lookups before.) */
+void
+finalizeFromTriples(LoopComplex& c)
+{
+  using Edge = LoopComplex::Edge;
+  const std::size_t n = c.positions.size();
+  auto& edges = c.edges;
+  for (auto& e : edges)
+    if (e.u > e.v)
+      std::swap(e.u, e.v);
+  auto lex = [](const Edge& a, const Edge& b) { return a.u != b.u ? a.u < b.u : a.v < b.v; };
+  if (!std::is_sorted(edges.begin(), edges.end(), lex))
+    std::sort(edges.begin(), edges.end(), lex);
+  const std::size_t m = edges.size();
+  std::vector<int> first(n + 1, 0);
+  for (const auto& e : edges)
+    ++first[static_cast<std::size_t>(e.u) + 1];
+  for (std::size_t v = 0; v < n; ++v)
+    first[v + 1] += first[v];
+  auto find = [&](int a, int b) { // a < b
+    const auto lo = edges.begin() + first[static_cast<std::size_t>(a)];
+    const auto hi = edges.begin() + first[static_cast<std::size_t>(a) + 1];
+    const auto it = std::lower_bound(lo, hi, b, [](const Edge& e, int x) { return e.v < x; });
+    return it != hi && it->v == b ? static_cast<int>(it - edges.begin()) : -1;
+  };
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < c.triangles.size(); ++i) {
+    auto t = c.triangles[i];
+    std::sort(t.begin(), t.end());
+    const int e0 = find(t[0], t[1]), e1 = find(t[1], t[2]), e2 = find(t[0], t[2]);
+    if (e0 < 0 || e1 < 0 || e2 < 0)
+      continue; // cannot happen (the edges were taken with the same test)
+    c.triangles[kept++] = {e0, e1, e2};
+  }
+  c.triangles.resize(kept);
+  std::vector<int>().swap(first);
+  // Final ids: by length, ties in the (u, v) order (that of finalizeEdges()).
+  std::vector<int> rank(m);
+  {
+    std::vector<std::pair<double, int>> key(m);
+    for (std::size_t i = 0; i < m; ++i)
+      key[i] = {edges[i].length, static_cast<int>(i)};
+    std::sort(key.begin(), key.end());
+    for (std::size_t j = 0; j < m; ++j)
+      rank[static_cast<std::size_t>(key[j].second)] = static_cast<int>(j);
+  }
+  for (auto& t : c.triangles)
+    for (int& e : t)
+      e = rank[static_cast<std::size_t>(e)];
+  c.adjacency_offsets.assign(n + 1, 0);
+  for (const auto& e : edges) {
+    ++c.adjacency_offsets[static_cast<std::size_t>(e.u) + 1];
+    ++c.adjacency_offsets[static_cast<std::size_t>(e.v) + 1];
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    c.adjacency_offsets[v + 1] += c.adjacency_offsets[v];
+  c.adjacency_edges.assign(m * 2, -1);
+  {
+    std::vector<int> fill(c.adjacency_offsets.begin(), c.adjacency_offsets.end() - 1);
+    for (std::size_t i = 0; i < m; ++i) {
+      const int id = rank[i];
+      c.adjacency_edges[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges[i].u)]++)] = id;
+      c.adjacency_edges[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges[i].v)]++)] = id;
+    }
+  }
+  // The edges into their final places, in place (rank consumed: rank[i] is where the
+  // edge now at i goes).
+  for (std::size_t i = 0; i < m; ++i)
+    while (rank[i] != static_cast<int>(i)) {
+      const std::size_t j = static_cast<std::size_t>(rank[i]);
+      std::swap(edges[i], edges[j]);
+      std::swap(rank[i], rank[j]);
+    }
+}
+
 void
 sortTriangles(LoopComplex& c)
 {
-  for (auto& t : c.triangles)
+  // Each triple ascending, then the triangles by (t[2], t[1], t[0]): bucketed by their
+  // longest edge t[2] (a counting sort; a bucket holds one or a few), each bucket
+  // sorted on its own (std::sort of all took 0.3 s of 2.8 M triangles at 300k points).
+  auto& tri = c.triangles;
+  for (auto& t : tri)
     std::sort(t.begin(), t.end());
-  std::sort(c.triangles.begin(), c.triangles.end(), [](const auto& a, const auto& b) {
-    if (a[2] != b[2])
-      return a[2] < b[2];
-    if (a[1] != b[1])
-      return a[1] < b[1];
-    return a[0] < b[0];
-  });
-  c.triangles.erase(std::unique(c.triangles.begin(), c.triangles.end()), c.triangles.end());
+  const std::size_t m = c.edges.size();
+  std::vector<int> start(m + 2, 0);
+  for (const auto& t : tri)
+    ++start[static_cast<std::size_t>(t[2]) + 2];
+  for (std::size_t e = 0; e + 2 < start.size(); ++e)
+    start[e + 2] += start[e + 1];
+  // start[e + 1] is now where bucket e begins; it moves to its end as it fills, and
+  // start[e] then (the end of bucket e - 1) is where bucket e begins.
+  std::vector<std::array<int, 3>> sorted(tri.size());
+  for (const auto& t : tri)
+    sorted[static_cast<std::size_t>(start[static_cast<std::size_t>(t[2]) + 1]++)] = t;
+  std::vector<std::array<int, 3>>().swap(tri);
+  auto lower = [](const std::array<int, 3>& x, const std::array<int, 3>& y) {
+    return x[1] != y[1] ? x[1] < y[1] : x[0] < y[0];
+  };
+  for (std::size_t e = 0; e < m; ++e)
+    if (start[e + 1] - start[e] > 1)
+      std::sort(sorted.begin() + start[e], sorted.begin() + start[e + 1], lower);
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  tri.swap(sorted);
 }
 
 bool
@@ -505,21 +604,8 @@ buildComplex(const double* xyz,
       std::fprintf(stderr, "  extraction: %s at %.1f ms\n", what, ms(t2, Clock::now()));
   };
   mark("triangulation freed");
-  finalizeEdges(out);
-  mark("edges sorted, adjacency");
-  // Triangles: vertex triples -> edge ids, in place.
-  std::size_t kept_triangles = 0;
-  for (std::size_t i = 0; i < out.triangles.size(); ++i) {
-    const auto vtx = out.triangles[i];
-    const int e0 = out.findEdge(vtx[0], vtx[1]);
-    const int e1 = out.findEdge(vtx[1], vtx[2]);
-    const int e2 = out.findEdge(vtx[0], vtx[2]);
-    if (e0 < 0 || e1 < 0 || e2 < 0)
-      continue; // cannot happen (the edges were taken with the same test)
-    out.triangles[kept_triangles++] = {e0, e1, e2};
-  }
-  out.triangles.resize(kept_triangles);
-  mark("triangle edges found");
+  finalizeFromTriples(out);
+  mark("edges sorted, adjacency, triangle edges");
   sortTriangles(out);
   mark("triangles sorted");
   std::sort(out.tetrahedra.begin(), out.tetrahedra.end());
