@@ -172,19 +172,24 @@ sortTriangles(LoopComplex& c)
   for (std::size_t e = 0; e + 2 < start.size(); ++e)
     start[e + 2] += start[e + 1];
   // start[e + 1] is now where bucket e begins; it moves to its end as it fills, and
-  // start[e] then (the end of bucket e - 1) is where bucket e begins.
-  std::vector<std::array<int, 3>> sorted(tri.size());
-  for (const auto& t : tri)
-    sorted[static_cast<std::size_t>(start[static_cast<std::size_t>(t[2]) + 1]++)] = t;
-  std::vector<std::array<int, 3>>().swap(tri);
+  // start[e] then (the end of bucket e - 1) is where bucket e begins. Into a second
+  // array and back: the second, allocated last, is the one freed (sorting in place,
+  // each triangle's move waits for the one before: 6-10 x slower; keeping the second
+  // array instead left the first's place free below it, and the loop stage's peak
+  // 42 B per point higher on the 50k torus at 8 x in slabs).
+  {
+    std::vector<std::array<int, 3>> sorted(tri.size());
+    for (const auto& t : tri)
+      sorted[static_cast<std::size_t>(start[static_cast<std::size_t>(t[2]) + 1]++)] = t;
+    std::copy(sorted.begin(), sorted.end(), tri.begin());
+  }
   auto lower = [](const std::array<int, 3>& x, const std::array<int, 3>& y) {
     return x[1] != y[1] ? x[1] < y[1] : x[0] < y[0];
   };
   for (std::size_t e = 0; e < m; ++e)
     if (start[e + 1] - start[e] > 1)
-      std::sort(sorted.begin() + start[e], sorted.begin() + start[e + 1], lower);
-  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-  tri.swap(sorted);
+      std::sort(tri.begin() + start[e], tri.begin() + start[e + 1], lower);
+  tri.erase(std::unique(tri.begin(), tri.end()), tri.end());
 }
 
 bool
