@@ -426,22 +426,31 @@ buildComplex(const double* xyz,
       std::vector<int> count(n + 1, 0);
       std::size_t tets = 0, kd_triangles = 0;
       const auto inf_v = dt.infinite_vertex();
+      // (The coordinates are read from the cell's vertices, which lie in the order of
+      // insertion, spatially sorted, not from positions, in input order: the same
+      // doubles, so the same distances, with fewer cache misses.)
+      auto vertex_distance = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+        return distance(a, b);
+      };
       for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
         int t[4];
+        std::array<double, 3> q[4];
         int inf = -1;
         for (int j = 0; j < 4; ++j) {
           const auto vh = c->vertex(j);
           if (vh == inf_v)
             inf = j;
-          else
+          else {
             t[j] = vh->info();
+            const auto& pt = vh->point();
+            q[j] = {pt.x(), pt.y(), pt.z()};
+          }
         }
         std::uint8_t bits = 0;
         if (inf < 0) {
           for (int p = 0; p < 6; ++p) {
             const int a = t[kPairX[p]], b = t[kPairY[p]];
-            if (distance(out.positions[static_cast<std::size_t>(std::min(a, b))],
-                         out.positions[static_cast<std::size_t>(std::max(a, b))]) < d) {
+            if (vertex_distance(q[kPairX[p]], q[kPairY[p]]) < d) {
               bits |= static_cast<std::uint8_t>(1u << p);
               ++count[static_cast<std::size_t>(std::min(a, b)) + 1];
             }
@@ -455,9 +464,7 @@ buildComplex(const double* xyz,
           for (int p = 0; p < 6 && all; ++p) {
             if ((kFacetPairs[inf] >> p & 1) == 0)
               continue;
-            const int a = t[kPairX[p]], b = t[kPairY[p]];
-            all = distance(out.positions[static_cast<std::size_t>(std::min(a, b))],
-                           out.positions[static_cast<std::size_t>(std::max(a, b))]) < d;
+            all = vertex_distance(q[kPairX[p]], q[kPairY[p]]) < d;
           }
           if (all) {
             bits = 0x40;
