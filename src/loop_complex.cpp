@@ -192,6 +192,27 @@ sortTriangles(LoopComplex& c)
   tri.erase(std::unique(tri.begin(), tri.end()), tri.end());
 }
 
+/** Tetrahedra (each ascending) in lexicographic order: bucketed by their first vertex,
+ *  through a second array and back as in sortTriangles(), each bucket sorted on its own. */
+void
+sortTetrahedra(std::vector<std::array<int, 4>>& tets, std::size_t n)
+{
+  std::vector<int> start(n + 2, 0);
+  for (const auto& t : tets)
+    ++start[static_cast<std::size_t>(t[0]) + 2];
+  for (std::size_t v = 0; v + 2 < start.size(); ++v)
+    start[v + 2] += start[v + 1];
+  {
+    std::vector<std::array<int, 4>> sorted(tets.size());
+    for (const auto& t : tets)
+      sorted[static_cast<std::size_t>(start[static_cast<std::size_t>(t[0]) + 1]++)] = t;
+    std::copy(sorted.begin(), sorted.end(), tets.begin());
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (start[v + 1] - start[v] > 1)
+      std::sort(tets.begin() + start[v], tets.begin() + start[v + 1]);
+}
+
 bool
 fail(std::string* error, const std::string& msg, LoopComplex& out)
 {
@@ -620,7 +641,7 @@ buildComplex(const double* xyz,
   mark("edges sorted, adjacency, triangle edges");
   sortTriangles(out);
   mark("triangles sorted");
-  std::sort(out.tetrahedra.begin(), out.tetrahedra.end());
+  sortTetrahedra(out.tetrahedra, n);
   mark("tetrahedra sorted");
   if (stats)
     stats->extraction_ms = ms(t2, Clock::now());
