@@ -42,14 +42,15 @@ timeouts = [r for r in rows if "status" in r]
 def f(x, nd=0):
     return f"{x:,.{nd}f}"
 
-print("| shape | points | d / spacing | components | rank H1 | CGAL triangulation ms | K_d extraction ms | loop stage ms (exact, 2 threads) | loop stage CPU ms | loops / Delaunay stage | loops / Delaunay, earlier run | exact vs plain | approximate ms | approximate length excess | peak B/point above input (exact) | peak B/point by the end of the Delaunay stage | peak, earlier run |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| shape | points | d / spacing | components | rank H1 | CGAL triangulation ms | K_d extraction ms | loop stage ms (exact, 2 threads) | loop stage CPU ms | loops / Delaunay stage | loops / CGAL triangulation | loops / Delaunay, earlier run | exact vs plain | approximate ms | approximate length excess | peak B/point above input (exact) | peak B/point by the end of the Delaunay stage | peak, earlier run |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for (shape, n, fac, mode), r in sorted(cfg.items()):
     if mode != "exact":
         continue
     plain = cfg.get((shape, n, fac, "plain"))
     approx = cfg.get((shape, n, fac, "approximate"))
     ratio = r["loop_stage_ms"] / max(r["delaunay_stage_ms"], 1e-9)
+    ratio_t = r["loop_stage_ms"] / max(r["triangulation_ms"], 1e-9)
     vs_plain = f"{plain['loop_stage_ms'] / max(r['loop_stage_ms'], 1e-9):.0f} x faster" if plain else ""
     if approx:
         excess = 100.0 * (approx["basis_length"] - r["basis_length"]) / max(r["basis_length"], 1e-12)
@@ -63,7 +64,7 @@ for (shape, n, fac, mode), r in sorted(cfg.items()):
     # The earlier run was on another machine: compare the ratios to the Delaunay stage.
     speedup = f"{b['loop_stage_ms'] / max(b['delaunay_stage_ms'], 1e-9):.2f}" if b else ""
     print(f"| {shape} | {n:,} | {fac:g} | {r['components']:,} | {r['rank']:,} | {f(r['triangulation_ms'], 1)} | "
-          f"{f(r['extraction_ms'], 1)} | {f(r['loop_stage_ms'], 1)} | {f(r.get('loop_stage_cpu_ms', 0), 1)} | {ratio:.2f} | {speedup} | {vs_plain} | {ap} | {ex} | "
+          f"{f(r['extraction_ms'], 1)} | {f(r['loop_stage_ms'], 1)} | {f(r.get('loop_stage_cpu_ms', 0), 1)} | {ratio:.2f} | {ratio_t:.2f} | {speedup} | {vs_plain} | {ap} | {ex} | "
           f"{f(r['peak_above_input_bytes_per_point'])} | "
           f"{f(r['delaunay_peak_above_input_bytes_per_point']) if 'delaunay_peak_above_input_bytes_per_point' in r else ''} | "
           f"{f(b['peak_above_input_bytes_per_point']) if b else ''} |")
@@ -78,11 +79,12 @@ for (shape, n, fac, mode), r in sorted(cfg.items()):
 pipe = [r for k, r in sorted(cfg.items()) if k[3] == "pipeline"]
 if pipe:
     print()
-    print("| mug, d = 8 x spacing, Franka Panda, min loop diameter 0.03 m | Delaunay stage ms | loops ms | volumes ms | frames ms | pipeline / Delaunay |")
-    print("|---|---|---|---|---|---|")
+    print("| mug, d = 8 x spacing, Franka Panda, min loop diameter 0.03 m | CGAL triangulation ms | Delaunay stage ms | loops ms | volumes ms | frames ms | pipeline / Delaunay stage | pipeline / CGAL triangulation |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in pipe:
-        print(f"| {r['points']:,} points ({r['volumes']} loop points, {r['grasps']} grasps) | {f(r['delaunay_stage_ms'], 1)} | "
-              f"{f(r['loop_stage_ms'], 1)} | {f(r['volumes_ms'], 1)} | {f(r['frames_ms'], 1)} | {r['pipeline_over_delaunay']:.2f} |")
+        print(f"| {r['points']:,} points ({r['volumes']} loop points, {r['grasps']} grasps) | {f(r['triangulation_ms'], 1)} | {f(r['delaunay_stage_ms'], 1)} | "
+              f"{f(r['loop_stage_ms'], 1)} | {f(r['volumes_ms'], 1)} | {f(r['frames_ms'], 1)} | {r['pipeline_over_delaunay']:.2f} | "
+              f"{r['pipeline_ms'] / max(r['triangulation_ms'], 1e-9):.2f} |")
 if timeouts:
     print()
     print("Runs that did not finish within the time limit:")
