@@ -156,61 +156,56 @@ finalizeFromTriples(LoopComplex& c)
     }
 }
 
+/** Sorts \a items by key(item) in [0, buckets), then within a key by \a less: a counting
+ *  sort into buckets (each holding one or a few), each bucket sorted on its own (for the
+ *  2.8 M triangles of the 300k torus at 8 x, std::sort of all took 0.3 s). Into a second
+ *  array and back: the second, allocated last, is the one freed (sorting in place, each
+ *  item's move waits for the one before: 6-10 x slower; keeping the second array instead
+ *  left the first's place free below it, and the loop stage's peak 42 B per point higher
+ *  on the 50k torus at 8 x in slabs). */
+template <class Item, class Key, class Less>
+void
+bucketSort(std::vector<Item>& items, std::size_t buckets, Key key, Less less)
+{
+  std::vector<int> start(buckets + 2, 0);
+  for (const auto& x : items)
+    ++start[static_cast<std::size_t>(key(x)) + 2];
+  for (std::size_t k = 0; k + 2 < start.size(); ++k)
+    start[k + 2] += start[k + 1];
+  // start[k + 1] is now where bucket k begins; it moves to its end as it fills, and
+  // start[k] then (the end of bucket k - 1) is where bucket k begins.
+  {
+    std::vector<Item> sorted(items.size());
+    for (const auto& x : items)
+      sorted[static_cast<std::size_t>(start[static_cast<std::size_t>(key(x)) + 1]++)] = x;
+    std::copy(sorted.begin(), sorted.end(), items.begin());
+  }
+  for (std::size_t k = 0; k < buckets; ++k)
+    if (start[k + 1] - start[k] > 1)
+      std::sort(items.begin() + start[k], items.begin() + start[k + 1], less);
+}
+
 void
 sortTriangles(LoopComplex& c)
 {
-  // Each triple ascending, then the triangles by (t[2], t[1], t[0]): bucketed by their
-  // longest edge t[2] (a counting sort; a bucket holds one or a few), each bucket
-  // sorted on its own (std::sort of all took 0.3 s of 2.8 M triangles at 300k points).
+  // Each triple ascending, then the triangles by (t[2], t[1], t[0]): by their longest
+  // edge t[2] first.
   auto& tri = c.triangles;
   for (auto& t : tri)
     std::sort(t.begin(), t.end());
-  const std::size_t m = c.edges.size();
-  std::vector<int> start(m + 2, 0);
-  for (const auto& t : tri)
-    ++start[static_cast<std::size_t>(t[2]) + 2];
-  for (std::size_t e = 0; e + 2 < start.size(); ++e)
-    start[e + 2] += start[e + 1];
-  // start[e + 1] is now where bucket e begins; it moves to its end as it fills, and
-  // start[e] then (the end of bucket e - 1) is where bucket e begins. Into a second
-  // array and back: the second, allocated last, is the one freed (sorting in place,
-  // each triangle's move waits for the one before: 6-10 x slower; keeping the second
-  // array instead left the first's place free below it, and the loop stage's peak
-  // 42 B per point higher on the 50k torus at 8 x in slabs).
-  {
-    std::vector<std::array<int, 3>> sorted(tri.size());
-    for (const auto& t : tri)
-      sorted[static_cast<std::size_t>(start[static_cast<std::size_t>(t[2]) + 1]++)] = t;
-    std::copy(sorted.begin(), sorted.end(), tri.begin());
-  }
-  auto lower = [](const std::array<int, 3>& x, const std::array<int, 3>& y) {
-    return x[1] != y[1] ? x[1] < y[1] : x[0] < y[0];
-  };
-  for (std::size_t e = 0; e < m; ++e)
-    if (start[e + 1] - start[e] > 1)
-      std::sort(tri.begin() + start[e], tri.begin() + start[e + 1], lower);
+  bucketSort(tri, c.edges.size(), [](const std::array<int, 3>& t) { return t[2]; },
+             [](const std::array<int, 3>& x, const std::array<int, 3>& y) {
+               return x[1] != y[1] ? x[1] < y[1] : x[0] < y[0];
+             });
   tri.erase(std::unique(tri.begin(), tri.end()), tri.end());
 }
 
-/** Tetrahedra (each ascending) in lexicographic order: bucketed by their first vertex,
- *  through a second array and back as in sortTriangles(), each bucket sorted on its own. */
+/** Tetrahedra (each ascending) in lexicographic order, by their first vertex first. */
 void
 sortTetrahedra(std::vector<std::array<int, 4>>& tets, std::size_t n)
 {
-  std::vector<int> start(n + 2, 0);
-  for (const auto& t : tets)
-    ++start[static_cast<std::size_t>(t[0]) + 2];
-  for (std::size_t v = 0; v + 2 < start.size(); ++v)
-    start[v + 2] += start[v + 1];
-  {
-    std::vector<std::array<int, 4>> sorted(tets.size());
-    for (const auto& t : tets)
-      sorted[static_cast<std::size_t>(start[static_cast<std::size_t>(t[0]) + 1]++)] = t;
-    std::copy(sorted.begin(), sorted.end(), tets.begin());
-  }
-  for (std::size_t v = 0; v < n; ++v)
-    if (start[v + 1] - start[v] > 1)
-      std::sort(tets.begin() + start[v], tets.begin() + start[v + 1]);
+  bucketSort(tets, n, [](const std::array<int, 4>& t) { return t[0]; },
+             [](const std::array<int, 4>& x, const std::array<int, 4>& y) { return x < y; });
 }
 
 bool
