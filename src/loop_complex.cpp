@@ -508,21 +508,31 @@ buildComplex(const double* xyz,
             nb[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] = std::max(a, b);
           }
       }
-      fill.clear();
-      fill.shrink_to_fit();
       mark("edge ends listed");
       // Deduplicated per vertex in place (the unique ends moved to the front of nb), so
       // that the edge array is allocated once at its exact size: no growth or shrinking
       // copies while the triangulation still holds its memory.
+      // (A vertex's ends repeat once per cell around the edge, about five times: the
+      // repeats are dropped by a stamp per end vertex before the few unique ones are
+      // sorted.)
       std::size_t unique_pairs = 0;
-      for (std::size_t v = 0; v < n; ++v) {
-        auto b0 = nb.begin() + count[v], b1 = nb.begin() + count[v + 1];
-        std::sort(b0, b1);
-        const auto last = std::unique(b0, b1);
-        const std::size_t kk = static_cast<std::size_t>(last - b0);
-        std::copy(b0, last, nb.begin() + static_cast<std::ptrdiff_t>(unique_pairs));
-        count[v] = static_cast<int>(unique_pairs); // start of v's unique ends
-        unique_pairs += kk;
+      {
+        std::vector<int> stamp = std::move(fill); // (n entries, no longer needed as such)
+        std::fill(stamp.begin(), stamp.end(), -1);
+        for (std::size_t v = 0; v < n; ++v) {
+          const auto out0 = nb.begin() + static_cast<std::ptrdiff_t>(unique_pairs);
+          auto out1 = out0;
+          for (int i = count[v]; i < count[v + 1]; ++i) {
+            const int w = nb[static_cast<std::size_t>(i)];
+            if (stamp[static_cast<std::size_t>(w)] != static_cast<int>(v)) {
+              stamp[static_cast<std::size_t>(w)] = static_cast<int>(v);
+              *out1++ = w;
+            }
+          }
+          std::sort(out0, out1);
+          count[v] = static_cast<int>(unique_pairs); // start of v's unique ends
+          unique_pairs += static_cast<std::size_t>(out1 - out0);
+        }
       }
       count[n] = static_cast<int>(unique_pairs);
       out.edges.reserve(unique_pairs);
