@@ -16,7 +16,8 @@ namespace pcl_loops {
 namespace app {
 
 /** \brief One loop: id, length and diameter (metres), centre M_l (cloud frame), persistence,
- *  component, certified (provably of a shortest basis), point indices (into the cloud the loop was computed on, cycle order). */
+ *  component, certified (provably of a shortest basis), point indices (into the cloud
+ *  the loop was computed on, cycle order). */
 inline nlohmann::json
 loopToJson(const Loop& l, std::size_t id)
 {

@@ -73,8 +73,9 @@ finalizeEdges(LoopComplex& c)
   }
 }
 
-/** The final edge, adjacency and triangle arrays of a complex built from a triangulation:
- *  its edges (any order, lengths set) and its triangles as vertex triples. The same
+/** The final edge, adjacency and triangle arrays of a complex (K_d, or makeComplex()'s)
+ *  from its edges (any order, lengths set) and its triangles as vertex triples (in range,
+ *  three distinct vertices; those with a side not among the edges are dropped). The same
  *  arrays as finalizeEdges() and an edge lookup per triangle side, without their random
  *  reads: the triangles' sides are looked up in the edges sorted by (u, v), where a
  *  vertex's edges to larger ends are contiguous, and the ids then renumbered by length;
@@ -370,6 +371,12 @@ buildComplex(const double* xyz,
   }
 
   Clock::time_point t2;
+  // PCL_LOOPS_DEBUG: the extraction's steps, in ms since the triangulation (t2).
+  const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
+  auto mark = [&](const char* what) {
+    if (debug)
+      std::fprintf(stderr, "  extraction: %s at %.1f ms\n", what, ms(t2, Clock::now()));
+  };
   bool blocked = false;
   if (block_points > 0 && std::isfinite(d) && n > block_points) {
     const auto t1 = Clock::now();
@@ -413,11 +420,6 @@ buildComplex(const double* xyz,
     pts.shrink_to_fit();
     out.dimension = dt.dimension();
 
-    const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
-    auto mark = [&](const char* what) {
-      if (debug)
-        std::fprintf(stderr, "  extraction: %s at %.1f ms\n", what, ms(t2, Clock::now()));
-    };
     if (dt.dimension() == 3) {
       // Three passes over all cells (finite and infinite, in the container's order).
       // The first measures each finite cell's six edges once and keeps a byte per cell:
@@ -445,9 +447,6 @@ buildComplex(const double* xyz,
       // (The coordinates are read from the cell's vertices, which lie in the order of
       // insertion, spatially sorted, not from positions, in input order: the same
       // doubles, so the same distances, with fewer cache misses.)
-      auto vertex_distance = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
-        return distance(a, b);
-      };
       for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
         int t[4];
         std::array<double, 3> q[4];
@@ -466,7 +465,7 @@ buildComplex(const double* xyz,
         if (inf < 0) {
           for (int p = 0; p < 6; ++p) {
             const int a = t[kPairX[p]], b = t[kPairY[p]];
-            if (vertex_distance(q[kPairX[p]], q[kPairY[p]]) < d) {
+            if (distance(q[kPairX[p]], q[kPairY[p]]) < d) {
               bits |= static_cast<std::uint8_t>(1u << p);
               ++count[static_cast<std::size_t>(std::min(a, b)) + 1];
             }
@@ -480,7 +479,7 @@ buildComplex(const double* xyz,
           for (int p = 0; p < 6 && all; ++p) {
             if ((kFacetPairs[inf] >> p & 1) == 0)
               continue;
-            all = vertex_distance(q[kPairX[p]], q[kPairY[p]]) < d;
+            all = distance(q[kPairX[p]], q[kPairY[p]]) < d;
           }
           if (all) {
             bits = 0x40;
@@ -636,11 +635,6 @@ buildComplex(const double* xyz,
       }
     }
   } // the triangulation's memory is released here
-  const bool debug = std::getenv("PCL_LOOPS_DEBUG") != nullptr;
-  auto mark = [&](const char* what) {
-    if (debug)
-      std::fprintf(stderr, "  extraction: %s at %.1f ms\n", what, ms(t2, Clock::now()));
-  };
   mark("triangulation freed");
   finalizeFromTriples(out);
   mark("edges sorted, adjacency, triangle edges");
@@ -716,17 +710,16 @@ makeComplex(const std::vector<std::array<double, 3>>& positions,
     if (len < d || std::isinf(d))
       c.edges.push_back({p.first, p.second, len});
   }
-  finalizeEdges(c);
+  // The triangles as vertex triples (those with a vertex out of range or repeated
+  // left out; those with an edge not kept are left out by the lookup), as for K_d.
   for (const auto& t : triangle_list) {
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
-      continue;
-    const int e0 = c.findEdge(t[0], t[1]);
-    const int e1 = c.findEdge(t[1], t[2]);
-    const int e2 = c.findEdge(t[0], t[2]);
-    if (e0 < 0 || e1 < 0 || e2 < 0)
-      continue;
-    c.triangles.push_back({e0, e1, e2});
+    bool ok = t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
+    for (int v : t)
+      ok = ok && v >= 0 && v < n;
+    if (ok)
+      c.triangles.push_back(t);
   }
+  finalizeFromTriples(c);
   sortTriangles(c);
   c.dimension = !c.triangles.empty() ? 2 : !c.edges.empty() ? 1 : n > 0 ? 0 : -1;
   return c;
