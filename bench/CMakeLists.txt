@@ -8,3 +8,19 @@ file(GLOB BENCH_CMAKE_PARTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmak
 foreach(part ${BENCH_CMAKE_PARTS})
   include(${part})
 endforeach()
+
+# The bench's own option checks (not a timing: the bench is run by hand, bench/README.md).
+if(PCL_LOOPS_BUILD_TESTS)
+  add_test(NAME bench_loops_repeat
+           COMMAND pcl_loops_bench --shape torus --points 2000 --factor 8 --loop-repeat 2)
+  set_tests_properties(bench_loops_repeat PROPERTIES
+                       PASS_REGULAR_EXPRESSION "\"loop_repeat\":2,\"loop_stage_min_ms\":[0-9.]+,.*\"rank\":2|\"rank\":2,.*\"loop_repeat\":2,\"loop_stage_min_ms\":[0-9.]+")
+  add_test(NAME bench_loops_rejects_bad_work_limit
+           COMMAND pcl_loops_bench --shape torus --points 2000 --factor 8 --work-limit -1)
+  set_tests_properties(bench_loops_rejects_bad_work_limit PROPERTIES
+                       PASS_REGULAR_EXPRESSION "--work-limit: a finite number of settled vertices per vertex, at least 0 \\(0: none\\), not '-1'")
+  add_test(NAME bench_loops_rejects_bad_repeat
+           COMMAND pcl_loops_bench --shape torus --points 2000 --factor 8 --loop-repeat 0)
+  set_tests_properties(bench_loops_rejects_bad_repeat PROPERTIES
+                       PASS_REGULAR_EXPRESSION "--loop-repeat: a count of at least 1")
+endif()

@@ -96,7 +96,7 @@ usage()
                "                       [--mesh MUG.ply] [--seed S] [--threads N] [--no-sparse-probe]\n"
                "                       [--cocycle-passes N] [--no-class-caps] [--no-root-exclusion]\n"
                "                       [--no-cut-certificates] [--cut-max-vertices N] [--work-limit W]\n"
-               "                       [--block-points N [--slab-threads N]]\n"
+               "                       [--block-points N [--slab-threads N]] [--loop-repeat R]\n"
                "                       [--plain | --approximate |\n"
                "                        --cgal-only | --barcode] [--hand NAME [--min-loop-diameter X]]\n"
                "  --hand: the whole pipeline through the PCL classes (K_d, loops above the\n"
@@ -124,6 +124,7 @@ main(int argc, char** argv)
   int cocycle_passes = ShortestBasisOptions().cocycle_passes;
   std::size_t block_points = 0;
   int slab_threads = -1; // -1: as --threads
+  int loop_repeat = 1;    // --loop-repeat: the loop stage again on the same complex
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -163,14 +164,28 @@ main(int argc, char** argv)
       no_exclusion = true;
     else if (a == "--no-cut-certificates")
       no_cuts = true;
-    else if (a == "--work-limit")
-      work_limit = std::atof(next());
+    else if (a == "--work-limit") {
+      const char* text = next();
+      char* end = nullptr;
+      work_limit = std::strtod(text, &end);
+      if (end == text || *end != '\0' || !std::isfinite(work_limit) || work_limit < 0) {
+        std::fprintf(stderr, "--work-limit: a finite number of settled vertices per vertex, at least 0 (0: none), not '%s'\n", text);
+        return 1;
+      }
+    }
     else if (a == "--cut-max-vertices")
       cut_max_vertices = std::strtoul(next(), nullptr, 10);
     else if (a == "--block-points")
       block_points = std::strtoul(next(), nullptr, 10);
     else if (a == "--slab-threads")
       slab_threads = std::atoi(next());
+    else if (a == "--loop-repeat") {
+      loop_repeat = std::atoi(next());
+      if (loop_repeat < 1) {
+        std::fprintf(stderr, "--loop-repeat: a count of at least 1\n");
+        return 1;
+      }
+    }
     else if (a == "--hand")
       hand_name = next();
     else if (a == "--min-loop-diameter")
@@ -348,6 +363,24 @@ main(int argc, char** argv)
   const auto t2 = Clock::now();
   const double loop_cpu = cpuMs() - cpu1;
   const long peak = peakKb();
+  // --loop-repeat: the fastest of the runs (the first included; the peak is the first's).
+  double loop_min_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  for (int r = 1; r < loop_repeat; ++r) {
+    ShortestBasisResult again;
+    const auto a0 = Clock::now();
+    computeShortestBasis(c, opt, again);
+    loop_min_ms = std::min(loop_min_ms, std::chrono::duration<double, std::milli>(Clock::now() - a0).count());
+    double again_total = 0;
+    for (const auto& l : again.loops)
+      again_total += l.length;
+    double first_total = 0;
+    for (const auto& l : res.loops)
+      first_total += l.length;
+    if (again.rank != res.rank || again.loops.size() != res.loops.size() || again_total != first_total) {
+      std::fprintf(stderr, "--loop-repeat: a different result on the same complex\n");
+      return 4;
+    }
+  }
   double total = 0;
   for (const auto& l : res.loops)
     total += l.length;
@@ -359,7 +392,7 @@ main(int argc, char** argv)
               "\"components\":%d,\"rank\":%d,\"basis_length\":%.10g,"
               "\"triangulation_ms\":%.2f,\"extraction_ms\":%.2f,\"delaunay_stage_ms\":%.2f,"
               "\"annotation_ms\":%.2f,\"search_ms\":%.2f,\"loop_stage_ms\":%.2f,"
-              "\"loop_stage_cpu_ms\":%.2f,\"threads\":%d,\"cocycle_passes\":%d,\"roots\":%zu,\"capped_roots\":%zu,\"excluding_roots\":%zu,\"settled\":%zu,"
+              "\"loop_stage_cpu_ms\":%.2f,\"loop_repeat\":%d,\"loop_stage_min_ms\":%.2f,\"threads\":%d,\"cocycle_passes\":%d,\"roots\":%zu,\"capped_roots\":%zu,\"excluding_roots\":%zu,\"settled\":%zu,"
               "\"cut_runs\":%zu,\"cut_settled\":%zu,\"cut_trees\":%zu,\"cut_certified\":%zu,\"cut_failures\":%zu,\"work_limit\":%g,\"work_limit_stops\":%zu,\"exact_result\":%s,\"complex_bytes\":%zu,"
               "\"rss_before_kb\":%ld,\"peak_rss_kb\":%ld,\"peak_above_input_bytes_per_point\":%.1f,"
               "\"delaunay_peak_above_input_bytes_per_point\":%.1f,\"block_points\":%zu,"
@@ -369,7 +402,7 @@ main(int argc, char** argv)
               plain ? "plain" : approximate ? "approximate" : "exact", spacing, d,
               c.numVertices(), c.edges.size(), c.triangles.size(), c.num_tetrahedra,
               res.num_components, res.rank, total, ds.triangulation_ms, ds.extraction_ms,
-              ms(t0, t1), res.stats.annotation_ms, res.stats.search_ms, ms(t1, t2), loop_cpu,
+              ms(t0, t1), res.stats.annotation_ms, res.stats.search_ms, ms(t1, t2), loop_cpu, loop_repeat, loop_min_ms,
               threads, cocycle_passes, res.stats.phase1_roots + res.stats.phase2_roots, res.stats.capped_roots, res.stats.excluding_roots, res.stats.settled_vertices,
               res.stats.cut_runs, res.stats.cut_settled, res.stats.cut_trees, res.stats.cut_certified, res.stats.cut_failures,
               work_limit, res.stats.work_limit_stops, res.exact ? "true" : "false",
