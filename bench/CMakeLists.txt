@@ -22,5 +22,9 @@ if(PCL_LOOPS_BUILD_TESTS)
   add_test(NAME bench_loops_rejects_bad_repeat
            COMMAND pcl_loops_bench --shape torus --points 2000 --factor 8 --loop-repeat 0)
   set_tests_properties(bench_loops_rejects_bad_repeat PROPERTIES
-                       PASS_REGULAR_EXPRESSION "--loop-repeat: a count of at least 1")
+                       PASS_REGULAR_EXPRESSION "--loop-repeat: a count of at least 1 \\(at most 1000\\), not '0'")
+  add_test(NAME bench_loops_rejects_repeat_without_loop_stage
+           COMMAND pcl_loops_bench --shape torus --points 2000 --cgal-only --loop-repeat 2)
+  set_tests_properties(bench_loops_rejects_repeat_without_loop_stage PROPERTIES
+                       PASS_REGULAR_EXPRESSION "--loop-repeat repeats the loop stage \\(exact, plain or approximate\\); not with --cgal-only")
 endif()

@@ -180,11 +180,14 @@ main(int argc, char** argv)
     else if (a == "--slab-threads")
       slab_threads = std::atoi(next());
     else if (a == "--loop-repeat") {
-      loop_repeat = std::atoi(next());
-      if (loop_repeat < 1) {
-        std::fprintf(stderr, "--loop-repeat: a count of at least 1\n");
+      const char* text = next();
+      char* end = nullptr;
+      const long r = std::strtol(text, &end, 10);
+      if (end == text || *end != '\0' || r < 1 || r > 1000) {
+        std::fprintf(stderr, "--loop-repeat: a count of at least 1 (at most 1000), not '%s'\n", text);
         return 1;
       }
+      loop_repeat = static_cast<int>(r);
     }
     else if (a == "--hand")
       hand_name = next();
@@ -194,6 +197,10 @@ main(int argc, char** argv)
       usage();
       return 1;
     }
+  }
+  if (loop_repeat > 1 && (cgal_only || barcode || !hand_name.empty())) {
+    std::fprintf(stderr, "--loop-repeat repeats the loop stage (exact, plain or approximate); not with --cgal-only, --barcode or --hand\n");
+    return 1;
   }
   std::vector<std::array<double, 3>> pts;
   if (shape == "torus")
@@ -363,6 +370,13 @@ main(int argc, char** argv)
   const auto t2 = Clock::now();
   const double loop_cpu = cpuMs() - cpu1;
   const long peak = peakKb();
+  auto basisLength = [](const ShortestBasisResult& r) {
+    double sum = 0;
+    for (const auto& l : r.loops)
+      sum += l.length;
+    return sum;
+  };
+  const double total = basisLength(res);
   // --loop-repeat: the fastest of the runs (the first included; the peak is the first's).
   double loop_min_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
   for (int r = 1; r < loop_repeat; ++r) {
@@ -370,20 +384,11 @@ main(int argc, char** argv)
     const auto a0 = Clock::now();
     computeShortestBasis(c, opt, again);
     loop_min_ms = std::min(loop_min_ms, std::chrono::duration<double, std::milli>(Clock::now() - a0).count());
-    double again_total = 0;
-    for (const auto& l : again.loops)
-      again_total += l.length;
-    double first_total = 0;
-    for (const auto& l : res.loops)
-      first_total += l.length;
-    if (again.rank != res.rank || again.loops.size() != res.loops.size() || again_total != first_total) {
+    if (again.rank != res.rank || again.loops.size() != res.loops.size() || basisLength(again) != total) {
       std::fprintf(stderr, "--loop-repeat: a different result on the same complex\n");
       return 4;
     }
   }
-  double total = 0;
-  for (const auto& l : res.loops)
-    total += l.length;
   auto ms = [](Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
   };
